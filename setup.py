@@ -16,7 +16,9 @@ setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*', 'bench']),
-    package_data={PACKAGE: ['data/*.yaml', 'models/default/*']},
+    package_data={PACKAGE: ['data/*.yaml', 'models/default/*', 'robots/robotis_op3/*',
+                            'robots/robotis_op3/assets/*',
+                            'robots/robotis_op3/assets/simplified_convex/*']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),

@@ -287,7 +287,7 @@ def build_model(kind, chains, states, topology, arrays):
 def _check_model(model, path):
     """Validate a model's parameters: the core's boundary checks, then scoreable magnitudes."""
     try:
-        model._validated()
+        model.validate()
     except ValueError as exc:
         field_name = str(exc).split(' ', 1)[0].split('[', 1)[0].rstrip('_') or None
         raise LibraryError(path, field_name, str(exc)) from None

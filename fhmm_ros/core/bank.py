@@ -8,24 +8,16 @@ forward filters. Numerics (including the lower-bound caveat after frames only dr
 explain) and the staggered sliding window are those of online.py.
 """
 from fhmm_ros.core import chains
-from fhmm_ros.core.emissions import joint_means, LOG_2PI
-from fhmm_ros.core.fhmm import FactorialHMM
+from fhmm_ros.core.emissions import LOG_2PI
 import numpy as np
 
 
 def _emission_terms(model):
     """(K, D) precisions, (K, D) precision * mean and (K,) constants of one model's states."""
-    startprobs, _ = model._validated()
-    K = int(np.prod([len(p) for p in startprobs]))
-    if isinstance(model, FactorialHMM):
-        means = joint_means(model._means)
-        covars = np.broadcast_to(np.asarray(model.covars_, float), means.shape)
-    else:
-        means, covars = model._means, model._covars
+    means, covars = model.state_means(), model.state_covars()
     precision = 1.0 / covars
     const = np.sum(means * means * precision, axis=1) + np.sum(np.log(covars), axis=1)
     const += means.shape[1] * LOG_2PI
-    assert means.shape[0] == K
     return precision, means * precision, const
 
 
@@ -33,12 +25,12 @@ class _Group:
     """Models with identical chain sizes: stacked parameters and (G, S, K) forward filters."""
 
     def __init__(self, models, entry):
-        self.sizes = [len(p) for p in models[0]._validated()[0]]
+        self.sizes = [len(p) for p in models[0].chain_parameters()[0]]
         terms = [_emission_terms(m) for m in models]
         # [precision | -2 precision * mean] (G*K, 2D): one product gives the quadratic form.
         self.coef = np.concatenate([np.hstack([t[0], -2.0 * t[1]]) for t in terms])
         self.const = np.concatenate([t[2] for t in terms])    # (G*K,)
-        params = [m._validated() for m in models]
+        params = [m.chain_parameters() for m in models]
         self.transmats = [np.stack([p[1][c] for p in params]) for c in range(len(self.sizes))]
         if entry == 'uniform':
             starts = [[np.full(n, 1.0 / n) for n in self.sizes] for _ in models]
@@ -106,7 +98,7 @@ class BankScorer:
         self.stride = None if self.window is None else max(1, self.window // self.n_filters)
         keys = {}
         for i, m in enumerate(self.models):
-            key = (type(m).__name__, tuple(len(p) for p in m._validated()[0]))
+            key = (type(m).__name__, tuple(len(p) for p in m.chain_parameters()[0]))
             keys.setdefault(key, []).append(i)
         entry = 'start' if self.window is None else 'uniform'
         self._groups = [(idx, _Group([self.models[i] for i in idx], entry))

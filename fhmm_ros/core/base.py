@@ -76,6 +76,14 @@ class BaseChainModel:
         """Return (startprobs, transmats) lists after checking every parameter."""
         raise NotImplementedError
 
+    def _chain_means(self):
+        """Per-chain (N_m, D) means of the last validated parameters."""
+        raise NotImplementedError
+
+    def _state_covars(self):
+        """(K, D) variances of the last validated parameters."""
+        raise NotImplementedError
+
     def _log_emissions(self, X):
         """(T, K) log-densities of each frame under each joint state (C order)."""
         raise NotImplementedError
@@ -90,6 +98,36 @@ class BaseChainModel:
         raise NotImplementedError
 
     # -- public API --------------------------------------------------------------------------
+    def validate(self):
+        """Check every parameter (shapes, stochastic rows, positive variances, finite values)."""
+        self._validated()
+        return self
+
+    def chain_parameters(self):
+        """Return checked per-chain (startprobs, transmats): (N_m,) and (N_m, N_m) arrays."""
+        startprobs, transmats = self._validated()
+        return list(startprobs), list(transmats)
+
+    def chain_means(self):
+        """Return the per-chain output contributions, checked: (N_m, D) arrays, summed."""
+        self._validated()
+        return self._chain_means()
+
+    def state_means(self):
+        """(K, D) output mean of each joint state, K = prod N_m, in C order."""
+        from fhmm_ros.core.emissions import joint_means
+        return joint_means(self.chain_means())
+
+    def state_covars(self):
+        """(K, D) diagonal output variance of each joint state (same order as state_means)."""
+        self._validated()
+        return self._state_covars()
+
+    def log_emissions(self, X):
+        """(T, K) log-densities of each frame of one (T, D) sequence under each joint state."""
+        self._validated()
+        return self._log_emissions(self._check_X(X))
+
     @property
     def n_features(self):
         """Dimension D of the observations (known once fitted or means_ is set)."""

@@ -104,6 +104,14 @@ class FactorialHMM(BaseChainModel):
         D = self.n_features or 0
         return int(sum(n * (n - 1) + (n - 1) + n * D for n in sizes) + D)
 
+    def _chain_means(self):
+        return [np.array(W, dtype=float) for W in self._means]
+
+    def _state_covars(self):
+        covars = np.asarray(self.covars_, float)
+        K = int(np.prod([W.shape[0] for W in self._means]))
+        return np.tile(covars, (K, 1))
+
     # -- inference ---------------------------------------------------------------------------
     def _log_emissions(self, X):
         return log_gaussian_shared(X, joint_means(self._means), np.asarray(self.covars_, float))

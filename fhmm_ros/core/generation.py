@@ -23,11 +23,8 @@ MAX_FRAMES = 10000  # cap of an unbounded greedy run (5.5 min at 30 Hz)
 
 def chain_parameters(model):
     """Return validated per-chain (startprobs, transmats, means) lists of an HMM or FHMM."""
-    startprobs, transmats = model._validated()
-    means = model._means
-    if isinstance(means, np.ndarray) and means.ndim == 2:
-        means = [means]  # single-chain GaussianHMM: means_ (N, D)
-    return startprobs, transmats, [np.asarray(W, dtype=float) for W in means]
+    startprobs, transmats = model.chain_parameters()
+    return startprobs, transmats, model.chain_means()
 
 
 def stay_duration(a_ii):

@@ -65,6 +65,12 @@ class GaussianHMM(BaseChainModel):
         D = self.n_features or 0
         return int(N * (N - 1) + (N - 1) + 2 * N * D)
 
+    def _chain_means(self):
+        return [np.array(self._means, dtype=float)]
+
+    def _state_covars(self):
+        return np.array(self._covars, dtype=float)
+
     def _log_emissions(self, X):
         return log_gaussian_diag(X, self._means, self._covars)
 

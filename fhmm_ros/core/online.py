@@ -19,7 +19,7 @@ import numpy as np
 
 def uniform_entry(model):
     """Per-chain uniform start distributions: a motion may be joined in any state."""
-    startprobs, _ = model._validated()
+    startprobs, _ = model.chain_parameters()
     return [np.full(len(p), 1.0 / len(p)) for p in startprobs]
 
 
@@ -28,7 +28,7 @@ class _Filters:
 
     def __init__(self, model, entry):
         self.model = model
-        startprobs, self.transmats = model._validated()
+        startprobs, self.transmats = model.chain_parameters()
         self.sizes = [len(p) for p in startprobs]
         self.entry = chains.joint_startprob(entry if entry is not None else startprobs)
         self.alpha = np.empty((0, self.entry.size))

@@ -16,6 +16,12 @@ def data_path(name):
     return pathlib.Path(str(importlib.resources.files('fhmm_ros') / 'data' / name))
 
 
+def model_path(name='scene.xml'):
+    """Return the path of the shipped OP3 MuJoCo model (scene.xml: robot and floor; op3.xml)."""
+    return pathlib.Path(str(importlib.resources.files('fhmm_ros') / 'robots' / 'robotis_op3'
+                            / name))
+
+
 @dataclass(frozen=True)
 class Robot:
     """Joint names in order, unit axes (zero pose, body frame) and limits in radians."""
