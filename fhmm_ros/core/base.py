@@ -140,8 +140,13 @@ class BaseChainModel:
         from fhmm_ros.core.topology import min_frames
         return max(min_frames(n, self.topology) for n in self._chain_sizes())
 
-    def fit(self, sequences):
-        """Estimate parameters by EM from a list of (T_i, D) arrays (lengths may differ)."""
+    def fit(self, sequences, callback=None):
+        """
+        Estimate parameters by EM from a list of (T_i, D) arrays (lengths may differ).
+
+        callback(monitor), if given, is called after each E-step with the ConvergenceMonitor
+        (its history so far), e.g. to report progress.
+        """
         check_topology(self.topology)
         if not self.min_covar > 0:
             raise ValueError(f'min_covar must be positive, got {self.min_covar}')
@@ -156,6 +161,8 @@ class BaseChainModel:
         while self.monitor_.iter < self.monitor_.n_iter:
             stats, log_prob = self._do_estep(sequences)
             self.monitor_.report(log_prob)
+            if callback is not None:
+                callback(self.monitor_)
             if self.monitor_.converged:
                 break
             self._do_mstep(stats)
