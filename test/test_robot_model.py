@@ -1,8 +1,7 @@
 """The OP3 MuJoCo model shipped in the package: loads, matches op3.yaml, installs with colcon."""
+from fhmm_ros.mocap.robot import load_robot, model_path
 import mujoco
 import numpy as np
-
-from fhmm_ros.mocap.robot import load_robot, model_path
 
 
 def _model():
