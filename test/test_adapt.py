@@ -3,11 +3,12 @@ import hashlib
 import pathlib
 import shutil
 
-from fhmm_ros import hybrid, library
+from fhmm_ros import library
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot, Motion
 from fhmm_ros.mocap.bag import write_bag
 from fhmm_ros.tools import adapt, train
+from fhmm_ros.training import build, data as tdata, extend, hybrid
 import numpy as np
 import pytest
 import yaml
@@ -45,12 +46,12 @@ def built(tmp_path_factory):
     root = tmp_path_factory.mktemp('adapt')
     rng = np.random.default_rng(0)
     data = {x: [(m.source, m) for m in motions(x, p, o, 6, rng)] for x, (p, o) in CLASSES.items()}
-    lib = train.hybrid_library(data, root / 'hybrid', chains=2, states=2, hmm_states=1,
+    lib = build.hybrid_library(data, root / 'hybrid', chains=2, states=2, hmm_states=1,
                                topology='ergodic', iterations=15, progress=False,
                                min_covar=0.02)
     assert sorted(lib.records['hybrid']['fhmm_classes']) == ['near_a', 'near_b']
     assert lib.records['hybrid']['min_covar'] == 0.02
-    train.train_library(data, root / 'plain', chains=2, states=2, topology='ergodic',
+    build.train_library(data, root / 'plain', chains=2, states=2, topology='ergodic',
                         iterations=5, progress=False)
     bags = {}
     for name, (p, o) in {'near_c': ('split', 4.0), 'far_e': ('same', -12.0)}.items():
@@ -111,8 +112,8 @@ def test_a_class_close_to_an_hmm_class_gets_an_fhmm_and_marks_it_stale(lib_copy)
 
 def test_a_far_class_gets_an_hmm_and_changes_no_neighbour(lib_copy):
     root, bags = lib_copy
-    items = train.bag_motions([bags['far_e']], 'far_e', 30.0)['far_e']
-    lib, add = adapt.add_to_library(root / 'hybrid', items, 'far_e', iterations=15)
+    items = tdata.bag_motions([bags['far_e']], 'far_e', 30.0)['far_e']
+    lib, add = extend.add_to_library(root / 'hybrid', items, 'far_e', iterations=15)
     assert lib['far_e'].kind == 'hmm' and add.record['choice'] == 'hmm'
     assert add.record['distance'] >= add.record['threshold']
     assert add.record['neighbours_reevaluated'] == [] and add.record['stale'] == []

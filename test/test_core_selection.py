@@ -1,7 +1,6 @@
 """Model-order selection recovers the number of states that generated the data."""
 from fhmm_ros.core import GaussianHMM
-from fhmm_ros.core.selection import (bic, fit_best, folds, heldout_log_likelihood, make_model,
-                                     select)
+from fhmm_ros.core.selection import bic, fit_best, folds, heldout_log_likelihood, select
 import numpy as np
 import pytest
 
@@ -16,23 +15,31 @@ def three_state_data():
     return [truth.sample(150, random_state=s)[0] for s in range(6)]
 
 
-CANDIDATES = [{'family': 'hmm', 'n_states': n, 'topology': 'ergodic'} for n in (1, 2, 3, 6)]
+CANDIDATES = [1, 2, 3, 6]
+
+
+def hmm_factory(n_iter):
+    """Return candidate (number of states) -> make(random_state), an ergodic GaussianHMM."""
+    def factory(n_states):
+        return lambda seed: GaussianHMM(n_states=n_states, topology='ergodic', n_iter=n_iter,
+                                        random_state=seed)
+    return factory
 
 
 def test_bic_picks_the_generating_number_of_states(three_state_data):
-    result = select(three_state_data, CANDIDATES, 'bic', n_iter=30)
-    assert result.best['n_states'] == 3
+    result = select(three_state_data, CANDIDATES, hmm_factory(30), 'bic')
+    assert result.best == 3
     assert len(result.table) == 4
 
 
 def test_heldout_prefers_three_states_over_too_few(three_state_data):
-    ll = {n: heldout_log_likelihood({'family': 'hmm', 'n_states': n, 'topology': 'ergodic'},
-                                    three_state_data, n_folds=3, n_iter=30) for n in (1, 2, 3)}
+    ll = {n: heldout_log_likelihood(hmm_factory(30)(n), three_state_data, n_folds=3)
+          for n in (1, 2, 3)}
     assert ll[3] > ll[2] > ll[1]
 
 
 def test_bic_is_minus_two_log_likelihood_plus_parameter_penalty(three_state_data):
-    model = make_model(CANDIDATES[2], n_iter=20, random_state=0).fit(three_state_data)
+    model = hmm_factory(20)(3)(0).fit(three_state_data)
     n = sum(len(X) for X in three_state_data)
     log_l = sum(model.score(X) for X in three_state_data)
     assert model.n_params == 3 * 2 + 2 + 2 * 3 * 2
@@ -40,8 +47,9 @@ def test_bic_is_minus_two_log_likelihood_plus_parameter_penalty(three_state_data
 
 
 def test_restarts_never_do_worse_than_one_initialisation(three_state_data):
-    one = fit_best(CANDIDATES[2], three_state_data, n_init=1, random_state=4, n_iter=20)
-    many = fit_best(CANDIDATES[2], three_state_data, n_init=4, random_state=4, n_iter=20)
+    make = hmm_factory(20)(3)
+    one = fit_best(make, three_state_data, n_init=1, random_state=4)
+    many = fit_best(make, three_state_data, n_init=4, random_state=4)
     score = lambda m: sum(m.score(X) for X in three_state_data)  # noqa: E731
     assert score(many) >= score(one) - 1e-9
 
@@ -52,8 +60,8 @@ def test_folds_cover_every_item_once():
     assert all(parts)
 
 
-def test_unknown_family_and_criterion_are_rejected(three_state_data):
-    with pytest.raises(ValueError, match='family must be one of'):
-        make_model({'family': 'lstm'})
+def test_unknown_criterion_and_empty_candidates_are_rejected(three_state_data):
     with pytest.raises(ValueError, match="criterion must be 'bic' or 'heldout'"):
-        select(three_state_data, CANDIDATES, 'aic')
+        select(three_state_data, CANDIDATES, hmm_factory(5), 'aic')
+    with pytest.raises(ValueError, match='candidates is empty'):
+        select(three_state_data, [], hmm_factory(5))

@@ -1,9 +1,9 @@
 """train --hybrid: FHMMs only for classes with a close neighbour, and the index says why."""
-from fhmm_ros import hybrid
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot, Motion
 from fhmm_ros.mocap.bag import write_bag
 from fhmm_ros.tools import train
+from fhmm_ros.training import data as tdata, hybrid
 import numpy as np
 import pytest
 
@@ -118,7 +118,7 @@ def test_sweep_prefers_fewer_fhmms_on_ties_and_never_splits_mutual_neighbours():
 def test_leave_one_group_out_folds_never_empty_a_class():
     items = {'x': [('HDM_bd_x_1', None), ('HDM_bk_x_2', None), ('HDM_bk_x_3', None)],
              'y': [('HDM_bd_y_1', None), ('HDM_bd_y_2', None)]}
-    parts, found = hybrid.inner_folds(items, 3, 0, train.group_function(r'HDM_([a-z]+)_'))
+    parts, found = hybrid.inner_folds(items, 3, 0, tdata.group_function(r'HDM_([a-z]+)_'))
     assert found == ['bd', 'bk']
     assert parts[0] == {'x': [0], 'y': []} and parts[1] == {'x': [1, 2], 'y': []}
     parts, found = hybrid.inner_folds(items, 3, 0, None)
@@ -129,7 +129,7 @@ def test_leave_one_group_out_folds_never_empty_a_class():
 
 
 def test_group_by_needs_a_capture_group():
-    with pytest.raises(train.TrainingError, match='capture group'):
-        train.group_function('HDM_')
-    assert train.group_function(r'HDM_([a-z]+)_')('HDM_dg_squat_001.amc') == 'dg'
-    assert train.group_function(r'HDM_([a-z]+)_')('other.amc') is None
+    with pytest.raises(tdata.TrainingError, match='capture group'):
+        tdata.group_function('HDM_')
+    assert tdata.group_function(r'HDM_([a-z]+)_')('HDM_dg_squat_001.amc') == 'dg'
+    assert tdata.group_function(r'HDM_([a-z]+)_')('other.amc') is None

@@ -1,10 +1,10 @@
 """train --select: each label's model shape chosen by BIC or held-out likelihood, and recorded."""
-from fhmm_ros import hybrid
 from fhmm_ros.core import FactorialHMM, GaussianHMM
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot, Motion
 from fhmm_ros.mocap.bag import write_bag
 from fhmm_ros.tools import train
+from fhmm_ros.training import build, fit
 import numpy as np
 import pytest
 
@@ -71,8 +71,8 @@ def test_train_select_recovers_the_generating_number_of_states(three_state_bag, 
 
 def test_bic_selection_finds_two_chains_in_two_independent_causes(tmp_path):
     data = {'two': [(m.source, m) for m in takes(two_chain_truth(), 'two')]}
-    candidates = hybrid.parse_candidates('fhmm:1x2,2x2,1x4,3x2', 'ergodic')
-    lib = train.select_library(data, tmp_path / 'lib', candidates, 'bic', iterations=20,
+    candidates = fit.parse_specs('fhmm:1x2,2x2,1x4,3x2', 'ergodic')
+    lib = build.select_library(data, tmp_path / 'lib', candidates, 'bic', iterations=20,
                                restarts=2, progress=False)
     m = lib['two']
     assert (m.kind, m.chains, m.states) == ('fhmm', 2, 2)
@@ -81,8 +81,8 @@ def test_bic_selection_finds_two_chains_in_two_independent_causes(tmp_path):
 
 def test_selected_model_provenance_is_that_of_the_saved_parameters(tmp_path):
     data = {'three': [(m.source, m) for m in takes(three_state_truth(), 'three', n=3)]}
-    candidates = hybrid.parse_candidates('hmm:2,3', 'ergodic')
-    m = train.select_library(data, tmp_path / 'lib', candidates, 'bic', iterations=5,
+    candidates = fit.parse_specs('hmm:2,3', 'ergodic')
+    m = build.select_library(data, tmp_path / 'lib', candidates, 'bic', iterations=5,
                              progress=False)['three']
     total = sum(m.model.score(motion.positions) for _, motion in data['three'])
     assert total == pytest.approx(m.provenance['final_log_likelihood'], rel=1e-9)
@@ -91,14 +91,14 @@ def test_selected_model_provenance_is_that_of_the_saved_parameters(tmp_path):
 
 
 def test_candidate_specs_parse_and_bad_ones_are_refused():
-    parsed = hybrid.parse_candidates('fhmm:2x5, 10, 3x4; hmm:15')
-    assert [hybrid.candidate_name(c) for c in parsed] == ['fhmm:2x5', 'fhmm:2x10', 'fhmm:3x4',
-                                                          'hmm:15']
+    parsed = fit.parse_specs('fhmm:2x5, 10, 3x4; hmm:15')
+    assert [fit.spec_name(c) for c in parsed] == ['fhmm:2x5', 'fhmm:2x10', 'fhmm:3x4',
+                                                  'hmm:15']
     assert parsed[0] == {'family': 'fhmm', 'n_chains': 2, 'n_states': 5,
                          'topology': 'left-to-right'}
     for bad in ('lstm:4', 'hmm:2x3', 'fhmm:', 'fhmm:a', 'hmm:0', ''):
         with pytest.raises(ValueError, match='candidates'):
-            hybrid.parse_candidates(bad)
+            fit.parse_specs(bad)
 
 
 def test_bad_candidates_on_the_command_line_exit_with_an_error(three_state_bag, tmp_path,
@@ -112,5 +112,5 @@ def test_bad_candidates_on_the_command_line_exit_with_an_error(three_state_bag, 
 def test_heldout_selection_needs_two_takes_per_label(tmp_path):
     data = {'one': [(m.source, m) for m in takes(three_state_truth(), 'one', n=1)]}
     with pytest.raises(ValueError, match='at least 2 takes'):
-        train.select_library(data, tmp_path / 'lib', hybrid.parse_candidates('hmm:2'),
+        build.select_library(data, tmp_path / 'lib', fit.parse_specs('hmm:2'),
                              'heldout', iterations=2, progress=False)

@@ -1,10 +1,13 @@
 """The train tool: datasets and bags in, a valid library with honest provenance out."""
+import io
 import pathlib
+import sys
 
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot, Motion
 from fhmm_ros.mocap.bag import write_bag
 from fhmm_ros.tools import train
+from fhmm_ros.training import build, data as tdata
 import numpy as np
 import pytest
 
@@ -61,27 +64,27 @@ def test_parallel_jobs_give_the_same_models(tmp_path):
     rng = np.random.default_rng(0)
     data = {k: [(m.source, m) for m in synthetic(k, 3, rng)] for k in ('slow', 'fast')}
     kwargs = {'states': 4, 'iterations': 3, 'progress': False}
-    one = train.train_library(data, tmp_path / 'one', jobs=1, **kwargs)
-    two = train.train_library(data, tmp_path / 'two', jobs=2, **kwargs)
+    one = build.train_library(data, tmp_path / 'one', jobs=1, **kwargs)
+    two = build.train_library(data, tmp_path / 'two', jobs=2, **kwargs)
     for a, b in zip(one, two):
         assert pathlib.Path(a.file).read_bytes() == pathlib.Path(b.file).read_bytes()
 
 
 def test_exemplars_are_a_seeded_draw(tmp_path):
     items = [(f't{k}', None) for k in range(10)]
-    first = train.choose_exemplars(items, 4, 0, 'x')
-    assert first == train.choose_exemplars(items, 4, 0, 'x')
-    assert first != train.choose_exemplars(items, 4, 1, 'x')
-    assert len(first) == 4 and train.choose_exemplars(items, 'all', 0, 'x') == items
+    first = tdata.choose_exemplars(items, 4, 0, 'x')
+    assert first == tdata.choose_exemplars(items, 4, 0, 'x')
+    assert first != tdata.choose_exemplars(items, 4, 1, 'x')
+    assert len(first) == 4 and tdata.choose_exemplars(items, 'all', 0, 'x') == items
 
 
 def test_take_shorter_than_the_chain_is_an_error_naming_it_or_skipped(tmp_path, capsys):
     rng = np.random.default_rng(1)
     takes = synthetic('slow', 2, rng) + synthetic('slow', 1, rng, frames=3)
     data = {'slow': [(f'take{k}', m) for k, m in enumerate(takes)]}
-    with pytest.raises(train.TrainingError, match='take2 has 3 frames'):
-        train.train_library(data, tmp_path / 'lib', states=4, iterations=2, progress=False)
-    lib = train.train_library(data, tmp_path / 'lib', states=4, iterations=2, progress=False,
+    with pytest.raises(tdata.TrainingError, match='take2 has 3 frames'):
+        build.train_library(data, tmp_path / 'lib', states=4, iterations=2, progress=False)
+    lib = build.train_library(data, tmp_path / 'lib', states=4, iterations=2, progress=False,
                               short_takes='skip')
     assert lib['slow'].provenance['skipped_short_takes'] == ['take2']
     assert 'skipping take take2' in capsys.readouterr().err
@@ -90,7 +93,7 @@ def test_take_shorter_than_the_chain_is_an_error_naming_it_or_skipped(tmp_path, 
 def test_hmm_option_trains_single_chain_models(tmp_path):
     rng = np.random.default_rng(2)
     data = {'fast': [(m.source, m) for m in synthetic('fast', 2, rng)]}
-    lib = train.train_library(data, tmp_path / 'lib', kind='hmm', chains=3, states=4,
+    lib = build.train_library(data, tmp_path / 'lib', kind='hmm', chains=3, states=4,
                               iterations=2, progress=False)
     assert (lib['fast'].kind, lib['fast'].chains) == ('hmm', 1)
 
@@ -120,12 +123,37 @@ def test_folder_of_bags_per_label(tmp_path):
     assert lib.labels == ['fast', 'slow'] and len(lib['fast'].provenance['takes']) == 2
 
 
-def test_progress_prints_one_line_per_model_when_not_a_terminal(tmp_path, capsys):
+class Terminal(io.StringIO):
+    """A stderr that says it is a terminal, so tqdm draws."""
+
+    def isatty(self):
+        return True
+
+
+@pytest.mark.parametrize('jobs', [1, 2])
+def test_progress_draws_every_model_and_em_iteration_on_a_terminal(tmp_path, monkeypatch,
+                                                                   jobs):
     rng = np.random.default_rng(5)
     data = {k: [(m.source, m) for m in synthetic(k, 2, rng)] for k in ('slow', 'fast')}
-    train.train_library(data, tmp_path / 'lib', states=4, iterations=3)
-    lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 2 and all('3/3' in x and 'LL' in x for x in lines)
+    monkeypatch.setattr(sys, 'stderr', Terminal())
+    build.train_library(data, tmp_path / 'lib', states=4, iterations=3, jobs=jobs)
+    text = sys.stderr.getvalue()
+    assert 'train' in text and '2/2' in text                 # the overall bar, finished
+    for label in ('slow', 'fast'):                           # a bar per fit, with its LL
+        assert any(label in x and '3/3' in x and 'LL' in x for x in text.split('\r'))
+
+
+def test_no_progress_output_without_a_terminal_or_with_quiet(tmp_path, capsys, monkeypatch):
+    rng = np.random.default_rng(5)
+    data = {k: [(m.source, m) for m in synthetic(k, 2, rng)] for k in ('slow', 'fast')}
+    build.train_library(data, tmp_path / 'lib', states=4, iterations=3)
+    assert capsys.readouterr().err == ''
+    for k, (_, m) in enumerate(data['slow']):
+        write_bag([m], tmp_path / f'bag{k}')
+    monkeypatch.setattr(sys, 'stderr', Terminal())
+    rc = train.main(['--bag', str(tmp_path / 'bag0'), '--bag', str(tmp_path / 'bag1'),
+                     '--label', 'slow', '--out', str(tmp_path / 'lib2'), *SMALL])
+    assert rc == 0 and sys.stderr.getvalue() == ''
 
 
 def test_unusable_input_exits_with_an_error_message(tmp_path, capsys):

@@ -18,11 +18,11 @@ least 225 frames, which HDM05's cut takes are not (14-226 frames at 30 Hz).
 from dataclasses import asdict, dataclass
 import time
 
-from fhmm_ros.core import FactorialHMM, GaussianHMM
 from fhmm_ros.core.distance import distance_matrix, rate_column
 from fhmm_ros.core.dtw import dtw_rms
 from fhmm_ros.core.generation import greedy_generate
 from fhmm_ros.core.topology import min_frames, random_transmat, transition_mask
+from fhmm_ros.training import fit
 import numpy as np
 
 FAMILIES = ('fhmm', 'big', 'small')
@@ -79,19 +79,22 @@ def product_transitions(sizes, rng):
 def make_model(settings, family, rng):
     """Return an unfitted model of a family with a random initialisation drawn from rng."""
     S, M = settings.n_states, settings.n_chains
-    common = {'n_iter': settings.iterations, 'tol': settings.tol,
-              'random_state': int(rng.integers(2 ** 31))}
+    common = {'iterations': settings.iterations, 'tol': settings.tol,
+              'seed': int(rng.integers(2 ** 31))}
     if family == 'fhmm':
-        return FactorialHMM(n_chains=M, n_states=S, topology='left-to-right', **common)
+        return fit.make_model({'family': 'fhmm', 'n_chains': M, 'n_states': S,
+                               'topology': 'left-to-right'}, **common)
     if family == 'small':
-        return GaussianHMM(n_states=S, topology='left-to-right', **common)
+        return fit.make_model({'family': 'hmm', 'n_states': S, 'topology': 'left-to-right'},
+                              **common)
     if family != 'big':
         raise ValueError(f'family must be one of {FAMILIES}, got {family!r}')
     if settings.big_topology not in BIG_TOPOLOGIES:
         raise ValueError(f'big_topology must be one of {BIG_TOPOLOGIES}, '
                          f'got {settings.big_topology!r}')
     K = S ** M
-    model = GaussianHMM(n_states=K, topology='ergodic', init_params='mc', **common)
+    model = fit.make_model({'family': 'hmm', 'n_states': K, 'topology': 'ergodic'},
+                           init_params='mc', **common)
     if settings.big_topology == 'product':
         model.transmat_ = product_transitions([S] * M, rng)
         model.startprob_ = np.eye(K)[0]
@@ -102,17 +105,9 @@ def make_model(settings, family, rng):
 
 
 def fit_with_restarts(settings, family, sequences, rng):
-    """Fit a fresh model; on a numerical failure retry with a new random initialisation."""
-    errors = []
-    for _ in range(MAX_FIT_ATTEMPTS):
-        model = make_model(settings, family, rng)
-        try:
-            with np.errstate(all='ignore'):
-                model.fit(sequences)
-            return model, errors
-        except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
-            errors.append(f'{type(exc).__name__}: {str(exc)[:120]}')
-    raise RuntimeError(f'{family}: EM failed {MAX_FIT_ATTEMPTS} times: {errors}')
+    """Fit a fresh model by the one fit policy; each retry draws its initialisation from rng."""
+    return fit.fit_with_retries(lambda attempt: make_model(settings, family, rng), sequences,
+                                attempts=MAX_FIT_ATTEMPTS, name=family)
 
 
 def choose_training(settings, takes, rng):

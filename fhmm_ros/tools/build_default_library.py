@@ -3,29 +3,26 @@ Regenerate the default model library shipped in fhmm_ros/models/default/ from HD
 
     python -m fhmm_ros.tools.build_default_library [--data ../shared/data/hdm05] [--jobs 2]
 
-FHMMs of 2 chains x 15 left-to-right states, one per HDM05 class, trained on every take at
-30 Hz for exactly 100 EM iterations with seed 0 (a take shorter than 15 frames cannot train a
-15-state left-to-right chain: it is skipped and listed in the provenance). Deterministic: the
-same data and numpy give byte-identical files. The models derive from HDM05 and carry its
-CC BY-SA 3.0 attribution.
+The settings live in fhmm_ros/data/default_library.yaml (today: FHMMs of 2 chains x 15
+left-to-right states, one per HDM05 class, every take at 30 Hz, exactly 100 EM iterations,
+seed 0; a take shorter than 15 frames cannot train a 15-state left-to-right chain: it is
+skipped and listed in the provenance). Deterministic: the same data, settings and numpy give
+byte-identical files, whatever --jobs or --scheduler. The models derive from HDM05 and carry
+its CC BY-SA 3.0 attribution.
 """
 import argparse
+import importlib.resources
 import os
 import pathlib
 import sys
 import time
 
-from fhmm_ros.tools import train
+from fhmm_ros.tools._args import add_runner_arguments, runner_of
+from fhmm_ros.training.build import train_library
+from fhmm_ros.training.data import dataset_motions, take_name
+import yaml
 
-SEED = 0
-SETTINGS = {'kind': 'fhmm', 'chains': 2, 'states': 15, 'topology': 'left-to-right',
-            'iterations': 100, 'tol': None, 'seed': SEED, 'exemplars': 'all',
-            'short_takes': 'skip'}
-RATE_HZ = 30.0
 OUT = pathlib.Path(__file__).resolve().parents[1] / 'models' / 'default'
-DESCRIPTION = ('Default fhmm_ros library: one FHMM (2 chains x 15 left-to-right states) per '
-               'HDM05 class, all takes of actors bd, bk, dg at 30 Hz, 100 EM iterations, '
-               f'seed {SEED}. Regenerate with python -m fhmm_ros.tools.build_default_library.')
 ATTRIBUTION = """# Attribution and licence of the default models
 
 The motion models in this folder (*.npz, index.yaml) were trained on the Motion Capture
@@ -43,6 +40,25 @@ Changes made: joint angles retargeted from the HDM05 skeletons to the OP3 joint 
 resampled from 120 Hz to 30 Hz, and summarised as factorial hidden Markov model parameters
 (python -m fhmm_ros.tools.build_default_library).
 """
+
+
+def settings():
+    """Read the default library's settings from fhmm_ros/data/default_library.yaml."""
+    text = (importlib.resources.files('fhmm_ros') / 'data' / 'default_library.yaml').read_text(
+        encoding='utf-8')
+    return yaml.safe_load(text)
+
+
+def description(s):
+    """Return the index description written from the settings."""
+    shape = (f'{s["chains"]} chains x {s["states"]} {s["topology"]} states' if
+             s['model'] == 'fhmm' else f'{s["states"]} {s["topology"]} states')
+    takes = 'all takes' if s['exemplars'] == 'all' else f'{s["exemplars"]} takes'
+    floor = '' if s.get('min_covar') is None else f', variance floor {s["min_covar"]:g} rad^2'
+    return (f'Default fhmm_ros library: one {s["model"].upper()} ({shape}) per HDM05 class, '
+            f'{takes} of actors bd, bk, dg at {s["rate_hz"]:g} Hz, {s["iterations"]} EM '
+            f'iterations{floor}, seed {s["seed"]}. Regenerate with python -m '
+            'fhmm_ros.tools.build_default_library.')
 
 
 def find_hdm05():
@@ -63,23 +79,27 @@ def main(argv=None):
                    help='HDM05 folder (default: $FHMM_HDM05 or ../shared/data/hdm05)')
     p.add_argument('--out', type=pathlib.Path, default=OUT,
                    help=f'library folder to write (default: {OUT})')
-    p.add_argument('--jobs', type=train.positive_int, default=2,
-                   help='models trained in parallel (the result does not depend on it)')
-    p.add_argument('--quiet', action='store_true')
+    add_runner_arguments(p, jobs=2)
     args = p.parse_args(argv)
     data_root = args.data or find_hdm05()
     if data_root is None or not (data_root / 'asf').is_dir():
         print('build_default_library: error: HDM05 not found; pass --data or set FHMM_HDM05',
               file=sys.stderr)
         return 1
+    s = settings()
     start = time.perf_counter()
     try:
-        data = {k: [(train.take_name(m), m) for m in v]
-                for k, v in train.dataset_motions(data_root, RATE_HZ).items()}
-        lib = train.train_library(data, args.out, jobs=args.jobs, data_name='HDM05',
-                                  licence='CC-BY-SA-3.0', attribution=ATTRIBUTION,
-                                  progress=not args.quiet, description=DESCRIPTION, **SETTINGS)
-    except (ValueError, OSError) as exc:
+        data = {k: [(take_name(m), m) for m in v]
+                for k, v in dataset_motions(data_root, s['rate_hz']).items()}
+        with runner_of(args) as runner:
+            lib = train_library(
+                data, args.out, kind=s['model'], chains=s['chains'], states=s['states'],
+                topology=s['topology'], iterations=s['iterations'], tol=s['tol'],
+                seed=s['seed'], jobs=runner, exemplars=s['exemplars'],
+                data_name=s['data_name'], licence=s['licence'], attribution=ATTRIBUTION,
+                progress=not args.quiet, description=description(s),
+                short_takes=s['short_takes'], min_covar=s.get('min_covar'))
+    except (ValueError, OSError, RuntimeError) as exc:
         print(f'build_default_library: error: {exc}', file=sys.stderr)
         return 1
     print(f'wrote {len(lib)} models to {lib.path} in {time.perf_counter() - start:.1f} s',

@@ -1,5 +1,5 @@
 """
-Motion-model libraries on disk: save, load, validate, and the default library.
+Motion-model libraries on disk: the format, save, load, add, and the default library.
 
 A library is a folder holding one ``.npz`` file of float64 arrays per motion model and an
 ``index.yaml`` describing them (label, type, chains and states, joint names, rate, training
@@ -7,11 +7,7 @@ provenance, licence, the file's SHA-256). Nothing read from disk can execute cod
 is parsed with ``yaml.safe_load``, arrays with ``np.load(allow_pickle=False)``, the archive's
 members and sizes are checked before any array is read, and an index entry may only name a
 plain ``.npz`` file inside the folder. Every error is a LibraryError naming file and field.
-
-    lib = load_library()                       # the default HDM05 library shipped inside
-    lib['squat1Reps'].model.score(X)           # X: (T, 20) joint positions in lib.joint_names
 """
-from dataclasses import dataclass, field
 import hashlib
 import importlib.resources
 import io
@@ -23,152 +19,23 @@ import tempfile
 import zipfile
 
 from fhmm_ros.core import FactorialHMM, GaussianHMM
+from fhmm_ros.library.errors import LibraryError
+from fhmm_ros.library.models import Library, MotionModel
+from fhmm_ros.library.validation import check_label, check_model, require, TYPES
 import numpy as np
 import yaml
 
 SCHEMA_VERSION = 1
 FORMAT = 'fhmm_ros-motion-library'
 INDEX = 'index.yaml'
-TYPES = ('fhmm', 'hmm')
 ARRAYS = ('startprob', 'transmat', 'means', 'covars')
-RESERVED_LABELS = ('unknown',)   # what the recognizer publishes when no model fits
 MAX_INDEX_BYTES = 1 << 20
-MAX_LABEL_CHARS = 128
 NPY_HEADER_SLACK = 4096          # bytes an .npy header may add to its array's data
-# Emission parameters the recognizer can score in float64: smaller variances or larger means
-# pass the core's checks (finite, positive) but overflow 1/variance or mean^2/variance into
-# inf and every score into NaN. Training floors variances at 1e-3.
-MIN_VARIANCE = 1e-12
-MAX_ABS_MEAN = 1e6
 _FILE_NAME = re.compile(r'^[A-Za-z0-9][A-Za-z0-9_.-]*\.npz$')
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)  # fixed member timestamps: same models, same bytes
 # Top-level index keys with a meaning here; any other top-level key is a record (e.g. how a
 # hybrid library chose its models) kept verbatim: optional, so schema 1 readers ignore them.
 INDEX_KEYS = ('format', 'schema_version', 'description', 'attribution', 'models')
-
-
-class LibraryError(ValueError):
-    """A library file that is missing, malformed or unsafe; names the file and the field."""
-
-    def __init__(self, path, field, message):
-        self.path = str(path)
-        self.field = field
-        self.detail = message
-        where = f'{self.path} [{field}]' if field else self.path
-        super().__init__(f'{where}: {message}')
-
-
-@dataclass(frozen=True, eq=False)
-class MotionModel:
-    """One labelled motion model with the joint order, rate and history it was trained with."""
-
-    label: str
-    model: object                      # a fitted FactorialHMM or GaussianHMM
-    joint_names: tuple
-    rate_hz: float
-    provenance: dict = field(default_factory=dict)
-    licence: str = 'unspecified'
-    file: str = None                   # the .npz it was loaded from, if any
-
-    @property
-    def kind(self):
-        """Return 'fhmm' or 'hmm'."""
-        return 'fhmm' if isinstance(self.model, FactorialHMM) else 'hmm'
-
-    @property
-    def chains(self):
-        """Return how many Markov chains the model has: 1 for an HMM."""
-        return int(self.model.n_chains) if self.kind == 'fhmm' else 1
-
-    @property
-    def states(self):
-        """Return the number of states per chain."""
-        return int(self.model.n_states)
-
-    @property
-    def topology(self):
-        """Return the transition topology: left-to-right or ergodic."""
-        return self.model.topology
-
-
-class Library:
-    """An ordered set of motion models sharing one joint order and one frame rate."""
-
-    def __init__(self, models, path=None, attribution=None, records=None):
-        models = list(models)
-        if not models:
-            raise LibraryError(path or '<library>', 'models', 'a library needs at least one model')
-        labels = [m.label for m in models]
-        duplicates = sorted({x for x in labels if labels.count(x) > 1})
-        if duplicates:
-            raise LibraryError(path or '<library>', 'label', f'duplicate labels {duplicates}')
-        first = models[0]
-        for m in models[1:]:
-            if tuple(m.joint_names) != tuple(first.joint_names):
-                raise LibraryError(m.file or path or '<library>', 'joint_names',
-                                   f'model {m.label!r} lists joints differing from '
-                                   f'{first.label!r}; all models must share one joint order')
-            if not math.isclose(m.rate_hz, first.rate_hz, rel_tol=1e-9):
-                raise LibraryError(m.file or path or '<library>', 'rate_hz',
-                                   f'model {m.label!r} is at {m.rate_hz} Hz, '
-                                   f'{first.label!r} at {first.rate_hz} Hz')
-        self.models = models
-        self.path = None if path is None else pathlib.Path(path)
-        self.attribution = attribution
-        self.records = dict(records or {})   # extra top-level index entries, verbatim
-
-    @property
-    def labels(self):
-        """Return the model labels in library order."""
-        return [m.label for m in self.models]
-
-    @property
-    def joint_names(self):
-        """Return the joint order every model expects its observations in."""
-        return tuple(self.models[0].joint_names)
-
-    @property
-    def rate_hz(self):
-        """Return the frame rate the models were trained at."""
-        return float(self.models[0].rate_hz)
-
-    def __len__(self):
-        """Return the number of models."""
-        return len(self.models)
-
-    def __iter__(self):
-        """Iterate over the MotionModels in library order."""
-        return iter(self.models)
-
-    def __contains__(self, label):
-        """Tell whether a model has this label."""
-        return label in self.labels
-
-    def __getitem__(self, label):
-        """Return the MotionModel with this label, or raise KeyError listing the known ones."""
-        for m in self.models:
-            if m.label == label:
-                return m
-        raise KeyError(f'no model labelled {label!r}; known: {", ".join(self.labels)}')
-
-    def columns(self, joint_names):
-        """Return indices picking the library's joints, in its order, out of joint_names."""
-        where = {n: i for i, n in enumerate(joint_names)}
-        missing = [n for n in self.joint_names if n not in where]
-        if missing:
-            raise KeyError(f'missing joints {missing} (the library needs {len(self.joint_names)}'
-                           f': {", ".join(self.joint_names)})')
-        return np.array([where[n] for n in self.joint_names], dtype=int)
-
-    def log_likelihoods(self, X):
-        """Return {label: log P(X | model) / frames} for X (T, D) in the library's joint order."""
-        X = np.asarray(X, dtype=float)
-        return {m.label: float(m.model.score(X)) / len(X) for m in self.models}
-
-    def classify(self, X):
-        """Return (winning label, {label: log-likelihood per frame})."""
-        scores = self.log_likelihoods(X)
-        return max(scores, key=scores.get), scores
 
 
 # -- paths ------------------------------------------------------------------------------------
@@ -199,7 +66,7 @@ def _model_path(folder, name, index_path, where):
 
 
 # -- arrays -----------------------------------------------------------------------------------
-def _model_arrays(model):
+def model_arrays(model):
     """Return the four parameter arrays of a fitted model as float64."""
     arrays = {'startprob': model.startprob_, 'transmat': model.transmat_,
               'means': model.means_, 'covars': model.covars_}
@@ -284,22 +151,6 @@ def build_model(kind, chains, states, topology, arrays):
     return model
 
 
-def _check_model(model, path):
-    """Validate a model's parameters: the core's boundary checks, then scoreable magnitudes."""
-    try:
-        model.validate()
-    except ValueError as exc:
-        field_name = str(exc).split(' ', 1)[0].split('[', 1)[0].rstrip('_') or None
-        raise LibraryError(path, field_name, str(exc)) from None
-    covars, means = np.asarray(model.covars_, float), np.asarray(model.means_, float)
-    if covars.min() < MIN_VARIANCE:
-        raise LibraryError(path, 'covars', f'variances must be at least {MIN_VARIANCE:g}, got '
-                           f'{covars.min():.3g} (smaller ones make every score NaN)')
-    if np.abs(means).max() > MAX_ABS_MEAN:
-        raise LibraryError(path, 'means', f'means must lie within +-{MAX_ABS_MEAN:g}, got '
-                           f'{np.abs(means).max():.3g}')
-
-
 def sha256_of(path):
     """Return the hex SHA-256 of a file."""
     digest = hashlib.sha256()
@@ -310,28 +161,6 @@ def sha256_of(path):
 
 
 # -- index ------------------------------------------------------------------------------------
-def _require(entry, key, kind, path, where):
-    if key not in entry:
-        raise LibraryError(path, f'{where}.{key}', 'missing field')
-    value = entry[key]
-    if kind is float and isinstance(value, int) and not isinstance(value, bool):
-        value = float(value)
-    if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
-        raise LibraryError(path, f'{where}.{key}',
-                           f'expected {kind.__name__}, got {type(value).__name__} {value!r}')
-    return value
-
-
-def _check_label(label, path, where):
-    if not label or len(label) > MAX_LABEL_CHARS or not label.isprintable():
-        raise LibraryError(path, where, f'label must be 1..{MAX_LABEL_CHARS} printable '
-                           f'characters, got {label!r}')
-    if label.strip().lower() in RESERVED_LABELS:
-        raise LibraryError(path, where, f'label {label!r} is reserved (the recognizer publishes '
-                           'it when no model fits)')
-    return label
-
-
 def _read_index(folder):
     index_path = folder / INDEX
     try:
@@ -366,43 +195,43 @@ def _load_entry(folder, index_path, i, entry):
     where = f'models[{i}]'
     if not isinstance(entry, dict):
         raise LibraryError(index_path, where, f'expected a mapping, got {entry!r}')
-    label = _check_label(_require(entry, 'label', str, index_path, where), index_path,
-                         f'{where}.label')
+    label = check_label(require(entry, 'label', str, index_path, where), index_path,
+                        f'{where}.label')
     where = f'models[{i}] ({label})'
-    kind = _require(entry, 'type', str, index_path, where)
+    kind = require(entry, 'type', str, index_path, where)
     if kind not in TYPES:
         raise LibraryError(index_path, f'{where}.type', f'expected one of {TYPES}, got {kind!r}')
-    chains = _require(entry, 'chains', int, index_path, where)
-    states = _require(entry, 'states', int, index_path, where)
+    chains = require(entry, 'chains', int, index_path, where)
+    states = require(entry, 'states', int, index_path, where)
     if chains < 1 or states < 1 or kind == 'hmm' and chains != 1:
         raise LibraryError(index_path, f'{where}.chains', f'chains={chains}, states={states} '
                            f'do not describe a {kind}')
     if chains * states > 64 or states ** chains > 100_000:
         raise LibraryError(index_path, f'{where}.states', f'{chains} chains x {states} states '
                            'is beyond what the recognizer can score online')
-    topology = _require(entry, 'topology', str, index_path, where)
+    topology = require(entry, 'topology', str, index_path, where)
     if topology not in ('left-to-right', 'ergodic'):
         raise LibraryError(index_path, f'{where}.topology', f'unknown topology {topology!r}')
-    names = _require(entry, 'joint_names', list, index_path, where)
+    names = require(entry, 'joint_names', list, index_path, where)
     if not names or not all(isinstance(n, str) and n for n in names) or \
             len(set(names)) != len(names):
         raise LibraryError(index_path, f'{where}.joint_names',
                            'expected a list of unique non-empty joint names')
-    rate = _require(entry, 'rate_hz', float, index_path, where)
+    rate = require(entry, 'rate_hz', float, index_path, where)
     if not (math.isfinite(rate) and rate > 0):
         raise LibraryError(index_path, f'{where}.rate_hz', f'expected a positive rate, got {rate}')
     provenance = entry.get('provenance', {})
     if not isinstance(provenance, dict):
         raise LibraryError(index_path, f'{where}.provenance', 'expected a mapping')
-    licence = _require(entry, 'licence', str, index_path, where)
-    digest = _require(entry, 'sha256', str, index_path, where)
+    licence = require(entry, 'licence', str, index_path, where)
+    digest = require(entry, 'sha256', str, index_path, where)
     path = _model_path(folder, entry.get('file'), index_path, f'{where}.file')
     if sha256_of(path) != digest.lower():
         raise LibraryError(path, 'sha256', 'file content does not match the index (corrupt or '
                            'modified; rebuild the library or update its index)')
     arrays = _read_npz(path, _expected_shapes(kind, chains, states, len(names)))
     model = build_model(kind, chains, states, topology, arrays)
-    _check_model(model, path)
+    check_model(model, path)
     return MotionModel(label=label, model=model, joint_names=tuple(names), rate_hz=rate,
                        provenance=provenance, licence=licence, file=str(path))
 
@@ -489,15 +318,15 @@ def save_library(path, models, attribution=None, description=None, records=None)
     library = Library(models, path=folder, attribution=attribution)
     records = _check_records(records, folder)
     for m in library:
-        _check_label(m.label, folder, 'label')
-        _check_model(m.model, folder / model_file_name(m.label))
+        check_label(m.label, folder, 'label')
+        check_model(m.model, folder / model_file_name(m.label))
     names = [model_file_name(m.label) for m in library]
     if len(set(names)) != len(names):
         raise LibraryError(folder, 'label', f'labels map to clashing file names {names}')
     folder.mkdir(parents=True, exist_ok=True)
     entries = []
     for m, name in zip(library, names):
-        data = _npz_bytes(_model_arrays(m.model))
+        data = _npz_bytes(model_arrays(m.model))
         _write_atomic(folder / name, data)
         entries.append(_entry(m, name, hashlib.sha256(data).hexdigest()))
     index = {'format': FORMAT, 'schema_version': SCHEMA_VERSION}
@@ -530,14 +359,14 @@ def add_models(path, models, records=None, provenance=None):
     taken = {e['file'] for e in entries}
     new_entries = []
     for m in models:
-        _check_label(m.label, folder, 'label')
+        check_label(m.label, folder, 'label')
         name = model_file_name(m.label)
         if name in taken:
             raise LibraryError(folder / name, 'label', f'model {m.label!r} would overwrite a '
                                'file the index already names')
         taken.add(name)
-        _check_model(m.model, folder / name)
-        data = _npz_bytes(_model_arrays(m.model))
+        check_model(m.model, folder / name)
+        data = _npz_bytes(model_arrays(m.model))
         new_entries.append((name, data, _entry(m, name, hashlib.sha256(data).hexdigest())))
     for label, extra in (provenance or {}).items():
         if label not in old:

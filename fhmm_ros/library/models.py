@@ -1,0 +1,126 @@
+"""
+A library at run time: labelled models sharing one joint order and rate, and their scores.
+
+Nothing here reads or writes files (fhmm_ros.library.storage does); the recognizer and
+classify use Library.columns, log_likelihoods and classify.
+"""
+from dataclasses import dataclass, field
+import math
+import pathlib
+
+from fhmm_ros.core import FactorialHMM
+from fhmm_ros.library.errors import LibraryError
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class MotionModel:
+    """One labelled motion model with the joint order, rate and history it was trained with."""
+
+    label: str
+    model: object                      # a fitted FactorialHMM or GaussianHMM
+    joint_names: tuple
+    rate_hz: float
+    provenance: dict = field(default_factory=dict)
+    licence: str = 'unspecified'
+    file: str = None                   # the .npz it was loaded from, if any
+
+    @property
+    def kind(self):
+        """Return 'fhmm' or 'hmm'."""
+        return 'fhmm' if isinstance(self.model, FactorialHMM) else 'hmm'
+
+    @property
+    def chains(self):
+        """Return how many Markov chains the model has: 1 for an HMM."""
+        return int(self.model.n_chains) if self.kind == 'fhmm' else 1
+
+    @property
+    def states(self):
+        """Return the number of states per chain."""
+        return int(self.model.n_states)
+
+    @property
+    def topology(self):
+        """Return the transition topology: left-to-right or ergodic."""
+        return self.model.topology
+
+
+class Library:
+    """An ordered set of motion models sharing one joint order and one frame rate."""
+
+    def __init__(self, models, path=None, attribution=None, records=None):
+        models = list(models)
+        if not models:
+            raise LibraryError(path or '<library>', 'models', 'a library needs at least one model')
+        labels = [m.label for m in models]
+        duplicates = sorted({x for x in labels if labels.count(x) > 1})
+        if duplicates:
+            raise LibraryError(path or '<library>', 'label', f'duplicate labels {duplicates}')
+        first = models[0]
+        for m in models[1:]:
+            if tuple(m.joint_names) != tuple(first.joint_names):
+                raise LibraryError(m.file or path or '<library>', 'joint_names',
+                                   f'model {m.label!r} lists joints differing from '
+                                   f'{first.label!r}; all models must share one joint order')
+            if not math.isclose(m.rate_hz, first.rate_hz, rel_tol=1e-9):
+                raise LibraryError(m.file or path or '<library>', 'rate_hz',
+                                   f'model {m.label!r} is at {m.rate_hz} Hz, '
+                                   f'{first.label!r} at {first.rate_hz} Hz')
+        self.models = models
+        self.path = None if path is None else pathlib.Path(path)
+        self.attribution = attribution
+        self.records = dict(records or {})   # extra top-level index entries, verbatim
+
+    @property
+    def labels(self):
+        """Return the model labels in library order."""
+        return [m.label for m in self.models]
+
+    @property
+    def joint_names(self):
+        """Return the joint order every model expects its observations in."""
+        return tuple(self.models[0].joint_names)
+
+    @property
+    def rate_hz(self):
+        """Return the frame rate the models were trained at."""
+        return float(self.models[0].rate_hz)
+
+    def __len__(self):
+        """Return the number of models."""
+        return len(self.models)
+
+    def __iter__(self):
+        """Iterate over the MotionModels in library order."""
+        return iter(self.models)
+
+    def __contains__(self, label):
+        """Tell whether a model has this label."""
+        return label in self.labels
+
+    def __getitem__(self, label):
+        """Return the MotionModel with this label, or raise KeyError listing the known ones."""
+        for m in self.models:
+            if m.label == label:
+                return m
+        raise KeyError(f'no model labelled {label!r}; known: {", ".join(self.labels)}')
+
+    def columns(self, joint_names):
+        """Return indices picking the library's joints, in its order, out of joint_names."""
+        where = {n: i for i, n in enumerate(joint_names)}
+        missing = [n for n in self.joint_names if n not in where]
+        if missing:
+            raise KeyError(f'missing joints {missing} (the library needs {len(self.joint_names)}'
+                           f': {", ".join(self.joint_names)})')
+        return np.array([where[n] for n in self.joint_names], dtype=int)
+
+    def log_likelihoods(self, X):
+        """Return {label: log P(X | model) / frames} for X (T, D) in the library's joint order."""
+        X = np.asarray(X, dtype=float)
+        return {m.label: float(m.model.score(X)) / len(X) for m in self.models}
+
+    def classify(self, X):
+        """Return (winning label, {label: log-likelihood per frame})."""
+        scores = self.log_likelihoods(X)
+        return max(scores, key=scores.get), scores

@@ -1,0 +1,175 @@
+"""
+Libraries from data: one model per label, a selected shape per label, or a hybrid library.
+
+Every function takes {label: [(take name, Motion)]} (fhmm_ros.training.data), fits through the
+one fit policy (fhmm_ros.training.fit) on the one job runner (jobs: a process count or a
+jobs.Runner, e.g. on a Dask cluster), writes the library with save_library and returns it
+loaded back. Each model's provenance names its takes, iterations, seed and final
+log-likelihood.
+"""
+import pathlib
+
+from fhmm_ros.library import MotionModel, save_library
+from fhmm_ros.training import hybrid
+from fhmm_ros.training.data import group_function, prepare, sequences_of, TrainingError
+from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse_specs,
+                                   with_floor)
+from fhmm_ros.training.jobs import runner_of, Task
+from fhmm_ros.training.selection import select_orders
+import numpy as np
+
+
+def provenance_of(items, history, iterations, tol, seed, exemplars='all', data_name=None,
+                  skipped=(), trainer='fhmm_ros.tools.train'):
+    """Return the provenance of a model trained on items [(take name, Motion)]."""
+    frames = int(sum(len(m) for _, m in items))
+    provenance = {
+        'data': data_name or 'unspecified',
+        'takes': [name for name, _ in items],
+        'frames': frames,
+        'exemplars': exemplars if exemplars == 'all' else int(exemplars),
+        'iterations': len(history),
+        'max_iterations': int(iterations),
+        'tol': None if tol is None else float(tol),
+        'seed': int(seed),
+        'final_log_likelihood': float(history[-1]),
+        'final_log_likelihood_per_frame': float(history[-1] / frames),
+        'trainer': trainer,
+    }
+    if skipped:
+        provenance['skipped_short_takes'] = list(skipped)
+    return provenance
+
+
+def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to-right',
+                  iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
+                  licence='unspecified', attribution=None, progress=True, description=None,
+                  short_takes='error', min_covar=None):
+    """
+    Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
+
+    Returns the saved Library. Every model is seeded with `seed` (its task identity is the
+    label alone, so the seed is the base seed); takes are chosen per label by
+    choose_exemplars(seed) and listed in each model's provenance (with any skipped ones).
+    min_covar: the variance floor (None: the core's default, not recorded).
+    """
+    chains = 1 if kind == 'hmm' else int(chains)
+    spec = {'family': kind, 'n_states': int(states), 'topology': topology}
+    if kind == 'fhmm':
+        spec['n_chains'] = chains
+    elif kind != 'hmm':
+        raise TrainingError(f'model must be fhmm or hmm, got {kind!r}')
+    spec = with_floor([spec], min_covar)[0]
+    chosen, skipped, rate = prepare(data, kind, states, topology, short_takes, exemplars, seed)
+    tasks = [Task((label,), fit_task, {'spec': spec, 'sequences': seqs,
+                                       'iterations': int(iterations), 'tol': tol,
+                                       'seed': int(seed)},
+                  steps=int(iterations), size=sum(len(X) for X in seqs))
+             for label, seqs in sequences_of(chosen).items()]
+    results = runner_of(jobs, progress=progress).run(tasks, 'train')
+    models = []
+    for label, items in chosen.items():
+        result = results[(label,)]
+        provenance = provenance_of(items, result['history'], iterations, tol, seed, exemplars,
+                                   data_name, skipped[label])
+        if result['errors']:
+            provenance['fit_errors'] = result['errors']
+        if min_covar is not None:
+            provenance['min_covar'] = float(min_covar)
+        models.append(MotionModel(label=label, model=model_of(spec, result['arrays']),
+                                  joint_names=items[0][1].joint_names, rate_hz=rate,
+                                  provenance=provenance, licence=licence))
+    return save_library(out, models, attribution=attribution, description=description)
+
+
+def select_library(data, out, candidates, criterion='bic', iterations=100, tol=None, seed=0,
+                   jobs=1, restarts=1, folds=3, exemplars='all', data_name=None,
+                   licence='unspecified', attribution=None, progress=True, short_takes='error',
+                   min_covar=None):
+    """
+    Train each label's model of the shape chosen among candidates by BIC or held-out likelihood.
+
+    The selection table (every candidate's parameters, BIC and, for 'heldout', the held-out
+    log-likelihood per frame) goes into each model's provenance under 'selection'.
+    """
+    candidates = with_floor(candidates, min_covar)
+    jobs = runner_of(jobs, progress=progress)
+    topology = candidates[0]['topology']
+    most = max(int(c['n_states']) for c in candidates)
+    chosen, skipped, rate = prepare(data, 'model', most, topology, short_takes, exemplars, seed)
+    selected = select_orders(sequences_of(chosen), candidates, criterion, iterations, tol,
+                             seed, restarts, folds, jobs, progress)
+    models = []
+    for label, items in chosen.items():
+        sel = selected[label]
+        provenance = provenance_of(items, sel.history, iterations, tol, seed, exemplars,
+                                   data_name, skipped[label])
+        provenance['selection'] = sel.record
+        if min_covar is not None:
+            provenance['min_covar'] = float(min_covar)
+        models.append(MotionModel(label=label, model=sel.model,
+                                  joint_names=items[0][1].joint_names, rate_hz=rate,
+                                  provenance=provenance, licence=licence))
+    return save_library(out, models, attribution=attribution)
+
+
+def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='left-to-right',
+                   iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
+                   licence='unspecified', attribution=None, progress=True, short_takes='error',
+                   select=None, candidates=None, restarts=1, select_folds=3, folds=3,
+                   group_by=None, distance_samples=10, min_covar=None):
+    """
+    Train an HMM and an FHMM per label and keep the FHMM only where neighbours are close.
+
+    See fhmm_ros.training.hybrid. The index records the rule, the threshold, the distance
+    matrix and the held-out sweep ('hybrid'); each model's provenance says which neighbour
+    decided it. The HMMs of every class are saved in the 'hmm_space' sub-folder, so a class can
+    be added later (adapt) and measured in the same space. With select, each family's shape
+    is chosen per label among its candidates first (recorded under 'selection').
+    """
+    jobs = runner_of(jobs, progress=progress)
+    hmm_c, fhmm_c = with_floor([
+        {'family': 'hmm', 'n_states': int(hmm_states or states), 'topology': topology},
+        {'family': 'fhmm', 'n_chains': int(chains), 'n_states': int(states),
+         'topology': topology}], min_covar)
+    if select:
+        candidates = with_floor(candidates or parse_specs(
+            ';'.join(DEFAULT_CANDIDATES.values()), topology), min_covar)
+    shapes = [hmm_c, fhmm_c] + list(candidates or [])
+    most = max(int(c['n_states']) for c in shapes)
+    chosen, skipped, rate = prepare(data, 'model', most, topology, short_takes, exemplars, seed)
+    specs = {'hmm': hmm_c, 'fhmm': fhmm_c}
+    selections = {label: {} for label in chosen}
+    if select:
+        for family in ('hmm', 'fhmm'):
+            family_candidates = [c for c in candidates if c['family'] == family] or \
+                parse_specs(DEFAULT_CANDIDATES[family], topology, min_covar)
+            picked = select_orders(sequences_of(chosen), family_candidates, select,
+                                   iterations, tol, seed, restarts, select_folds, jobs,
+                                   progress)
+            specs[family] = {label: sel.candidate for label, sel in picked.items()}
+            for label, sel in picked.items():
+                selections[label][family] = sel.record
+    items = {label: [(name, np.asarray(m.positions)) for name, m in takes]
+             for label, takes in chosen.items()}
+    h = hybrid.train_hybrid(items, specs['hmm'], specs['fhmm'], iterations, tol, seed, jobs,
+                            folds, group_function(group_by), distance_samples, progress)
+    h.record['heldout']['group_by'] = group_by
+    models, space = [], []
+    for label, takes in chosen.items():
+        names = takes[0][1].joint_names
+        for family, into in (('hmm', space), (h.choice[label], models)):
+            provenance = provenance_of(takes, h.histories[(label, family)], iterations, tol,
+                                       seed, exemplars, data_name, skipped[label])
+            provenance['hybrid'] = h.provenance[label]
+            if selections[label]:
+                provenance['selection'] = selections[label]
+            if min_covar is not None:
+                provenance['min_covar'] = float(min_covar)
+            model = h.fhmms[label] if family == 'fhmm' else h.hmms[label]
+            into.append(MotionModel(label=label, model=model, joint_names=names,
+                                    rate_hz=rate, provenance=provenance, licence=licence))
+    save_library(pathlib.Path(out) / hybrid.SPACE, space, attribution=attribution,
+                 description='HMMs measuring the distance space of the hybrid '
+                 'library one folder up (not a recognition library)')
+    return save_library(out, models, attribution=attribution, records={'hybrid': h.record})
