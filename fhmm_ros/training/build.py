@@ -93,12 +93,12 @@ def select_library(data, out, candidates, criterion='bic', iterations=100, tol=N
     log-likelihood per frame) goes into each model's provenance under 'selection'.
     """
     candidates = with_floor(candidates, min_covar)
-    jobs = runner_of(jobs, progress=progress)
+    runner = runner_of(jobs, progress=progress)
     topology = candidates[0]['topology']
     most = max(int(c['n_states']) for c in candidates)
     chosen, skipped, rate = prepare(data, 'model', most, topology, short_takes, exemplars, seed)
     selected = select_orders(sequences_of(chosen), candidates, criterion, iterations, tol,
-                             seed, restarts, folds, jobs, progress)
+                             seed, restarts, folds, runner, progress)
     models = []
     for label, items in chosen.items():
         sel = selected[label]
@@ -127,7 +127,7 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
     be added later (adapt) and measured in the same space. With select, each family's shape
     is chosen per label among its candidates first (recorded under 'selection').
     """
-    jobs = runner_of(jobs, progress=progress)
+    runner = runner_of(jobs, progress=progress)
     hmm_c, fhmm_c = with_floor([
         {'family': 'hmm', 'n_states': int(hmm_states or states), 'topology': topology},
         {'family': 'fhmm', 'n_chains': int(chains), 'n_states': int(states),
@@ -145,14 +145,14 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
             family_candidates = [c for c in candidates if c['family'] == family] or \
                 parse_specs(DEFAULT_CANDIDATES[family], topology, min_covar)
             picked = select_orders(sequences_of(chosen), family_candidates, select,
-                                   iterations, tol, seed, restarts, select_folds, jobs,
+                                   iterations, tol, seed, restarts, select_folds, runner,
                                    progress)
             specs[family] = {label: sel.candidate for label, sel in picked.items()}
             for label, sel in picked.items():
                 selections[label][family] = sel.record
     items = {label: [(name, np.asarray(m.positions)) for name, m in takes]
              for label, takes in chosen.items()}
-    h = hybrid.train_hybrid(items, specs['hmm'], specs['fhmm'], iterations, tol, seed, jobs,
+    h = hybrid.train_hybrid(items, specs['hmm'], specs['fhmm'], iterations, tol, seed, runner,
                             folds, group_function(group_by), distance_samples, progress)
     h.record['heldout']['group_by'] = group_by
     models, space = [], []
