@@ -12,7 +12,7 @@ from .amc import read_amc
 from .asf import read_asf
 from .errors import AmcError, MocapError
 from .motion import Motion
-from .retarget import load_map, retarget
+from .retarget import load_map, retarget as _map_retarget
 from .timebase import resample_regular, unwrap
 
 # Acclaim .amc files carry no frame rate; HDM05 and CMU both capture at 120 Hz.
@@ -65,24 +65,43 @@ def find_skeleton(take, candidates=None):
     return best
 
 
+RETARGETERS = ('ik', 'map')
+
+
+def _check_method(method):
+    if method not in RETARGETERS:
+        raise ValueError(f'retarget: expected one of {RETARGETERS}, got {method!r}')
+    return method
+
+
 def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
-                source_rate=ACCLAIM_RATE):
+                source_rate=ACCLAIM_RATE, retarget='ik'):
     """
     Load one .amc take as a Motion of the humanoid at `rate` Hz.
 
-    label defaults to the take's folder name (its class); skeleton to find_skeleton(path);
-    mapping to the default HDM05 -> OP3 map. Malformed files raise a MocapError (ValueError).
+    label defaults to the take's folder name (its class); skeleton to find_skeleton(path).
+    retarget='ik' (default) solves inverse kinematics on the OP3 model within the joint limits
+    at `rate` Hz (fhmm_ros.mocap.ik); retarget='map' applies the YAML map `mapping` (default
+    HDM05 -> OP3) at the source rate and resamples. Malformed files raise a MocapError.
     """
+    method = _check_method(retarget)
     path = pathlib.Path(path)
     if not _is_amc(path):
         raise AmcError(path, None, 'not an .amc file')
-    mapping = mapping if mapping is not None else load_map()
     if skeleton is None or isinstance(skeleton, (str, pathlib.Path)):
         skeleton = read_asf(skeleton if skeleton is not None else find_skeleton(path))
     amc = read_amc(path, skeleton)
-    # unwrap again at the new rate: fewer frames may turn a fast spin into a jump above pi
-    positions = unwrap(resample_regular(retarget(amc, mapping), source_rate, rate))
-    return Motion(joint_names=mapping.robot.joint_names, positions=positions, rate=rate,
+    if method == 'ik':
+        from .ik import default_retargeter, retarget_ik
+        solver = default_retargeter()
+        positions = retarget_ik(amc, rate, source_rate, solver)
+        names = solver.robot.joint_names
+    else:
+        mapping = mapping if mapping is not None else load_map()
+        # unwrap again at the new rate: fewer frames may turn a fast spin into a jump above pi
+        positions = unwrap(resample_regular(_map_retarget(amc, mapping), source_rate, rate))
+        names = mapping.robot.joint_names
+    return Motion(joint_names=names, positions=positions, rate=rate,
                   label=label if label is not None else path.parent.name, source=str(path))
 
 
@@ -103,9 +122,12 @@ def takes(folder):
     return [p for p in sorted(pathlib.Path(folder).iterdir()) if _is_amc(p)]
 
 
-def load_takes(paths, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, _skeletons=None):
+def load_takes(paths, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, _skeletons=None,
+               retarget='ik'):
     """Load .amc takes as Motions labelled by folder, reading each skeleton once."""
-    mapping = mapping if mapping is not None else load_map()
+    _check_method(retarget)
+    if retarget == 'map':
+        mapping = mapping if mapping is not None else load_map()
     skeletons = {} if _skeletons is None else _skeletons
     listings = {}
     motions = []
@@ -116,14 +138,17 @@ def load_takes(paths, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, _skelet
         if asf not in skeletons:
             skeletons[asf] = read_asf(asf)
         motions.append(load_motion(take, rate=rate, skeleton=skeletons[asf], mapping=mapping,
-                                   source_rate=source_rate))
+                                   source_rate=source_rate, retarget=retarget))
     return motions
 
 
-def load_dataset(root, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE):
+def load_dataset(root, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, retarget='ik'):
     """Load every take under root as {label: [Motion, ...]}, labels and takes sorted by name."""
-    mapping = mapping if mapping is not None else load_map()
+    _check_method(retarget)
+    if retarget == 'map':
+        mapping = mapping if mapping is not None else load_map()
     skeletons = {}
     return {folder.name: load_takes(takes(folder), rate=rate, mapping=mapping,
-                                    source_rate=source_rate, _skeletons=skeletons)
+                                    source_rate=source_rate, _skeletons=skeletons,
+                                    retarget=retarget)
             for folder in class_folders(root)}

@@ -1,0 +1,257 @@
+"""
+Retarget an Acclaim take to the robot by inverse kinematics, frame by frame, within the limits.
+
+For each output frame the joint angles q minimise
+
+    sum_s w_s |R_s(q) u_s - d_s|^2  +  sum_l w_l |p_l(q) - h_l|^2  +  lam^2 |q - q_prev|^2
+
+subject to the joint limits of op3.yaml and |q - q_prev| <= max_speed / rate per joint, where
+d_s is the actor's direction of segment s (fhmm_ros.mocap.segments: upper arm, forearm, thigh,
+shank, foot in the body frame, head facing and up) and R_s(q) u_s the robot's, p_l and h_l the
+hand (wrist) and ankle positions relative to limb length (robot and actor), and q_prev the
+previous frame's solution. The solver is a projected Levenberg-Marquardt on the robot's own
+forward kinematics (fhmm_ros.mocap.robot_fk, checked against MuJoCo) with analytic Jacobians
+(d(R u)/dq_j = a_j x R u for each hinge axis a_j above the segment), warm-started from the
+previous frame, so the solution follows one branch through time; the first frame is solved from
+a few seeds and the best is kept per limb.
+
+The arm trade-off: the OP3 arm has 3 joints (no upper-arm twist), so a bent human elbow whose
+bending plane the shoulder cannot reproduce leaves upper arm and forearm not both reachable.
+What matters for where the hand goes is the hand position, so the two directions keep weight 1
+and the hand position term (the length-weighted sum of both) gets `hand_weight`: the solver then
+gives up direction error on the segment whose error moves the hand least. The default weight is
+the one of a sweep on performer bd only (bench/retarget_speed.py --sweep-hand shows it; docs/
+data.md lists the figures) with the lowest hand p95 whose arm directions stay below 25 deg p95.
+
+The speed bound (default 15 rad/s, 0.5 rad per 30 Hz frame) keeps a branch change that the
+limits force (e.g. an arm circling past the shoulder pitch limit) from becoming a jump.
+"""
+import numpy as np
+
+from .errors import AmcError
+from .kinematics import Pose
+from .robot import load_robot
+from .robot_fk import load_model, robot_tree
+from .segments import (BASIS, check_bones, LIMBS, robot_segments, SEGMENTS)
+from .timebase import resample_regular
+
+SKELETON_UP = np.array([0.0, 1.0, 0.0])
+SKELETON_FORWARD = np.array([0.0, 0.0, 1.0])
+DEFAULT_WEIGHTS = {'head': 0.5, 'head_up': 0.5, 'l_foot': 0.7, 'r_foot': 0.7}
+HAND_WEIGHT = 1.0
+ANKLE_WEIGHT = 0.5
+
+
+def human_directions(amc):
+    """
+    Return {segment: (T, 3)} unit directions of the actor, body frame, robot axes.
+
+    Computed with the retargeter's Acclaim rotations (fhmm_ros.mocap.kinematics); the fidelity
+    check computes them again, independently, in fhmm_ros.mocap.human_fk.
+    """
+    pose = Pose(amc)
+    out = {}
+    for s in SEGMENTS:
+        rotation = pose.relative(s.frame, s.bone)
+        if s.kind == 'facing':
+            rest = SKELETON_FORWARD
+        elif s.kind == 'up':
+            rest = SKELETON_UP
+        else:
+            rest = np.asarray(amc.skeleton.bones[s.bone].direction)
+        out[s.name] = (rotation @ rest) @ BASIS.T
+    return out
+
+
+def resample_directions(directions, source_rate, rate):
+    """Resample unit directions like joint angles (exact picks for integer ratios), renormed."""
+    out = {}
+    for name, d in directions.items():
+        r = resample_regular(d, source_rate, rate)
+        out[name] = r / np.linalg.norm(r, axis=1, keepdims=True)
+    return out
+
+
+class IKRetargeter:
+    """The solver for one robot; `solve` works on any actor's directions."""
+
+    def __init__(self, robot=None, model=None, weights=None, hand_weight=HAND_WEIGHT,
+                 ankle_weight=ANKLE_WEIGHT, smooth=0.05, max_speed=15.0, max_iter=12,
+                 tol=1e-5):
+        self.robot = load_robot() if robot is None else robot
+        self.model = load_model() if model is None else model
+        self.tree = robot_tree(self.model, self.robot)
+        weights = dict(DEFAULT_WEIGHTS, **(weights or {}))
+        self.segment_weights = np.array([weights.get(s.name, 1.0) for s in SEGMENTS])
+        self.limb_weights = np.array([hand_weight if limb.endswith('hand') else ankle_weight
+                                      for limb in LIMBS])
+        self.smooth = float(smooth)
+        self.max_speed = float(max_speed)
+        self.max_iter = int(max_iter)
+        self.tol = float(tol)
+        # the chain (torso child) each joint belongs to, for per-limb seed choice
+        chain = np.empty(len(self.robot.joint_names), dtype=int)
+        for c, top in enumerate(self.tree.levels[0]):
+            chain[self.tree.ancestors[:, top]] = c
+        self.chains = chain
+        self._segments = {}
+
+    def segments(self, skeleton):
+        """Return the robot segment vectors and limb lengths for an actor (cached per file)."""
+        if skeleton.path not in self._segments:
+            check_bones(skeleton)
+            self._segments[skeleton.path] = robot_segments(self.tree, self.model, skeleton)
+        return self._segments[skeleton.path]
+
+    def seeds(self):
+        """Return starting poses for the first frame: zero, arms down, arms down and bent."""
+        names = self.robot.joint_names
+        seeds = []
+        for arm, elbow in ((0.0, 0.0), (1.3, 0.0), (1.3, 0.8)):
+            q = np.zeros(len(names))
+            q[names.index('l_sho_roll')], q[names.index('r_sho_roll')] = arm, -arm
+            q[names.index('l_el')], q[names.index('r_el')] = -elbow, elbow
+            seeds.append(self.robot.clamp(q))
+        return seeds
+
+    def _setup(self, segments, human_lengths):
+        segs = segments
+        names = [s.name for s in SEGMENTS]
+        # limb position = combination matrix over segment directions
+        mix = np.zeros((len(LIMBS), len(SEGMENTS)))
+        human_mix = np.zeros_like(mix)
+        for i, (limb, (a, b)) in enumerate(LIMBS.items()):
+            la, lb = segs.lengths[limb]
+            mix[i, names.index(a)], mix[i, names.index(b)] = la / (la + lb), lb / (la + lb)
+            ha, hb = human_lengths[limb]
+            human_mix[i, names.index(a)] = ha / (ha + hb)
+            human_mix[i, names.index(b)] = hb / (ha + hb)
+        moved = self.tree.ancestors[segs.joints]          # (S, J)
+        seg_chain = self.chains[segs.joints]
+        limb_chain = np.array([seg_chain[names.index(a)] for a, _ in LIMBS.values()])
+        return mix, human_mix, moved, seg_chain, limb_chain
+
+    def _residuals(self, q, target, target_pos, segs, mix, moved, q_ref, smooth):
+        rot, _ = self.tree.forward(q)
+        v = np.einsum('sab,sb->sa', rot[segs.joints], segs.vectors)
+        axes = np.einsum('jab,jb->ja', rot, self.tree.axes)
+        dv = np.cross(axes[None, :, :], v[:, None, :]) * moved[:, :, None]   # (S, J, 3)
+        ws = np.sqrt(self.segment_weights)[:, None]
+        wl = np.sqrt(self.limb_weights)[:, None]
+        r_dir = ws * (v - target)
+        r_pos = wl * (mix @ v - target_pos)
+        jac_dir = ws[:, :, None] * dv.transpose(0, 2, 1)                      # (S, 3, J)
+        jac_pos = wl[:, :, None] * np.einsum('ls,sjk->lkj', mix, dv)
+        residual = np.concatenate([r_dir.ravel(), r_pos.ravel(), smooth * (q - q_ref)])
+        jacobian = np.concatenate([jac_dir.reshape(-1, len(q)), jac_pos.reshape(-1, len(q)),
+                                   smooth * np.eye(len(q))])
+        return residual, jacobian, r_dir, r_pos
+
+    def _solve_frame(self, q, lo, hi, target, target_pos, segs, mix, moved, q_ref, smooth,
+                     max_iter):
+        mu = 1e-3
+        residual, jac, *_ = self._residuals(q, target, target_pos, segs, mix, moved, q_ref,
+                                            smooth)
+        cost = residual @ residual
+        for _ in range(max_iter):
+            grad = jac.T @ residual
+            # bound-constrained: joints held at a bound by the gradient stay there
+            free = ~(((q <= lo + 1e-12) & (grad > 0)) | ((q >= hi - 1e-12) & (grad < 0)))
+            jtj = jac.T @ jac
+            step = np.zeros_like(q)
+            sub = jtj[np.ix_(free, free)]
+            sub[np.diag_indices_from(sub)] += mu * (1.0 + np.diag(sub))
+            step[free] = -np.linalg.solve(sub, grad[free])
+            q_new = np.clip(q + step, lo, hi)
+            res_new, jac_new, *_ = self._residuals(q_new, target, target_pos, segs, mix, moved,
+                                                   q_ref, smooth)
+            cost_new = res_new @ res_new
+            if cost_new <= cost:
+                moved_by = np.abs(q_new - q).max()
+                q, residual, jac, cost = q_new, res_new, jac_new, cost_new
+                mu = max(mu * 0.3, 1e-7)
+                if moved_by < self.tol:
+                    break
+            else:
+                mu *= 10.0
+                if mu > 1e6:
+                    break
+        return q
+
+    def solve(self, directions, skeleton, rate, source=None, frame_numbers=None):
+        """
+        Return joint angles (T, J) for actor directions {segment: (T, 3)} at `rate` Hz.
+
+        Raises AmcError naming `source` and the frame when a target is not finite or the
+        solver leaves a non-finite pose, so no NaN ever comes out.
+        """
+        segs = self.segments(skeleton)
+        from .segments import human_lengths
+        mix, human_mix, moved, seg_chain, limb_chain = self._setup(segs, human_lengths(skeleton))
+        names = [s.name for s in SEGMENTS]
+        targets = np.stack([directions[n] for n in names], axis=1)       # (T, S, 3)
+        n_frames = len(targets)
+        numbers = np.arange(n_frames) if frame_numbers is None else np.asarray(frame_numbers)
+        bad = ~np.isfinite(targets).all(axis=(1, 2))
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise AmcError(source or skeleton.path, None, f'frame {numbers[k]}: a segment '
+                           'direction is not finite; cannot retarget')
+        targets_pos = np.einsum('ls,tsk->tlk', human_mix, targets)
+        lower, upper = self.robot.lower, self.robot.upper
+        out = np.empty((n_frames, len(lower)))
+        if n_frames == 0:
+            return out
+        step = self.max_speed / float(rate)
+        # first frame: several seeds, the best kept limb by limb
+        best = None
+        for seed in self.seeds():
+            q = self._solve_frame(seed, lower, upper, targets[0], targets_pos[0], segs, mix,
+                                  moved, seed, 0.0, 200)
+            _, _, r_dir, r_pos = self._residuals(q, targets[0], targets_pos[0], segs, mix, moved,
+                                                 q, 0.0)
+            cost = (np.bincount(seg_chain, (r_dir ** 2).sum(1), minlength=len(self.tree.levels[0]))
+                    + np.bincount(limb_chain, (r_pos ** 2).sum(1),
+                                  minlength=len(self.tree.levels[0])))
+            if best is None:
+                best, best_cost = q.copy(), cost
+            else:
+                better = cost < best_cost - 1e-12
+                take = better[self.chains]
+                best[take] = q[take]
+                best_cost = np.where(better, cost, best_cost)
+        out[0] = best
+        q = best
+        for t in range(1, n_frames):
+            lo, hi = np.maximum(lower, q - step), np.minimum(upper, q + step)
+            q = self._solve_frame(q, lo, hi, targets[t], targets_pos[t], segs, mix, moved, q,
+                                  self.smooth, self.max_iter)
+            out[t] = q
+        if not np.isfinite(out).all():
+            k = int(np.flatnonzero(~np.isfinite(out).all(axis=1))[0])
+            raise AmcError(source or skeleton.path, None, f'frame {numbers[k]}: inverse '
+                           'kinematics gave a non-finite pose')
+        return out
+
+
+_DEFAULT = {}
+
+
+def default_retargeter():
+    """Return a shared IKRetargeter for the default robot (built once per process)."""
+    if 'ik' not in _DEFAULT:
+        _DEFAULT['ik'] = IKRetargeter()
+    return _DEFAULT['ik']
+
+
+def retarget_ik(amc, rate, source_rate, retargeter=None):
+    """Return the robot's joint angles (T_out, J) of a take at `rate` Hz by IK."""
+    retargeter = default_retargeter() if retargeter is None else retargeter
+    check_bones(amc.skeleton)
+    directions = resample_directions(human_directions(amc), source_rate, rate)
+    ratio = source_rate / rate
+    picked = np.asarray(amc.frame_numbers)[
+        np.minimum(np.round(np.arange(len(directions['head'])) * ratio).astype(int),
+                   amc.n_frames - 1)] if amc.n_frames else None
+    return retargeter.solve(directions, amc.skeleton, rate, source=amc.path,
+                            frame_numbers=picked)
