@@ -74,7 +74,7 @@ class HumanPose:
             pending = rest
 
     def direction(self, bone, frame):
-        """Return unit vectors (T, 3) along a bone, in the frame of another bone (skeleton axes)."""
+        """Return unit vectors (T, 3) along a bone, in the frame of another (skeleton axes)."""
         vector = self.ends[bone] - self.starts[bone]
         local = self.rotations[frame].inv().apply(vector)
         return local / np.linalg.norm(local, axis=1, keepdims=True)
