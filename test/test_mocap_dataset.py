@@ -44,16 +44,28 @@ def test_skeleton_beside_the_takes_is_found(tmp_path):
     assert find_skeleton(_take(tmp_path / 'jump', '07_01.amc')) == beside
 
 
-def test_load_motion_gives_the_humanoid_at_the_requested_rate(tmp_path):
+@pytest.mark.parametrize('method', ['map', 'ik'])
+def test_load_motion_gives_the_humanoid_at_the_requested_rate(tmp_path, method):
     _skeleton(tmp_path / 'asf', 'tiny.asf')
     take = _take(tmp_path / 'bend', 'tiny_still.amc')
-    motion = load_motion(take, rate=240.0)
+    motion = load_motion(take, rate=240.0, retarget=method)
     assert isinstance(motion, Motion)
     assert motion.joint_names[0] == 'head_pan' and len(motion.joint_names) == 20
     assert motion.positions.shape == (5, 20)        # 3 frames at 120 Hz, upsampled
     assert motion.rate == 240.0 and motion.label == 'bend' and motion.source == str(take)
     knee = motion.positions[:, motion.joint_names.index('l_knee')]
-    np.testing.assert_allclose(knee, np.radians([0, 5, 10, 15, 20]))
+    bend = np.radians([0, 5, 10, 15, 20])
+    if method == 'map':             # copies the channel
+        np.testing.assert_allclose(knee, bend, atol=1e-12)
+    else:                           # reaches the bend at most at the speed bound, 15 rad/s
+        np.testing.assert_allclose(knee, np.minimum(bend, 15.0 / 240.0 * np.arange(5)),
+                                   atol=2e-4)
+
+
+def test_load_motion_rejects_an_unknown_retargeting_method(tmp_path):
+    _skeleton(tmp_path / 'asf', 'tiny.asf')
+    with pytest.raises(ValueError, match='retarget'):
+        load_motion(_take(tmp_path / 'bend', 'tiny_still.amc'), retarget='magic')
 
 
 def test_motion_is_immutable_and_validated():

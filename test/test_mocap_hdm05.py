@@ -4,7 +4,11 @@ Every HDM05 take loads, and each class shows a fact of its motion on the OP3's j
 Signs (OP3 URDF): left knee flexes +, right -; l_hip_pitch - and r_hip_pitch + swing the thigh
 forward; l_sho_pitch - and r_sho_pitch + swing the arm forward; l_el - and r_el + bend the
 elbow. The helpers below turn these into anatomical flexion, positive for both sides.
-Facts were chosen by looking at the data and hold for every take of the class.
+Facts were chosen by looking at the data and hold for every take of the class. They hold on
+the default (IK) retargeting, except three that state what the human does with a joint the OP3
+cannot copy within its limits; those are checked on the map retargeting (`map_dataset`), which
+copies the human's channels: the elbow flexion (IK trades it against the shoulder, the OP3
+elbow bending in another plane) and the full shoulder circle (beyond the +-179 deg pitch range).
 """
 import time
 
@@ -32,6 +36,11 @@ def dataset(hdm05_root):
     data = load_dataset(hdm05_root, rate=30.0)
     LOAD['seconds'] = time.perf_counter() - start
     return data
+
+
+@pytest.fixture(scope='module')
+def map_dataset(hdm05_root):
+    return load_dataset(hdm05_root, rate=30.0, retarget='map')
 
 
 def deg(motion, joint):
@@ -132,9 +141,10 @@ def test_deposit_floor_right_bends_down_and_reaches_with_the_right_arm(dataset):
         assert arm(m, 'r').max() > 40, m.source
 
 
-def test_elbow_to_knee_left_elbow_start_lifts_the_right_knee(dataset):
+def test_elbow_to_knee_left_elbow_start_lifts_the_right_knee(dataset, map_dataset):
     for m in dataset['elbowToKnee1RepsLelbowStart']:
         assert hip(m, 'r').max() > 75 and hip(m, 'r').max() > hip(m, 'l').max() + 50, m.source
+    for m in map_dataset['elbowToKnee1RepsLelbowStart']:
         assert elbow(m, 'l').max() > 70, m.source
 
 
@@ -145,9 +155,14 @@ def test_lie_down_folds_both_legs_deeply(dataset):
         assert m.duration > 3.0, m.source
 
 
-def test_rotate_arms_backward_turns_both_shoulders_a_full_circle(dataset):
-    # forward swing growing by a full turn: up in front, over the top, down behind (backward)
+def test_rotate_arms_backward_turns_both_shoulders_a_full_circle(dataset, map_dataset):
     for m in dataset['rotateArmsBothBackward1Reps']:
+        for side in 'lr':
+            # within its +-179 deg range IK swings the arm from down, through the front, to
+            # straight up (the circle's way down behind the back is beyond the pitch limit)
+            assert np.ptp(arm(m, side)) > 120 and arm(m, side).max() > 170, (m.source, side)
+    # forward swing growing by a full turn: up in front, over the top, down behind (backward)
+    for m in map_dataset['rotateArmsBothBackward1Reps']:
         for side in 'lr':
             swing = arm(m, side)
             assert swing[-1] - swing[0] > 300 and np.ptp(swing) > 300, (m.source, side)
@@ -160,7 +175,8 @@ def test_sneak_left_start_keeps_knees_bent_and_steps_left_first(dataset):
         assert hip(m, 'l').max() > 30 and left < right, m.source
 
 
-def test_throw_basketball_raises_both_arms_above_shoulder_height(dataset):
+def test_throw_basketball_raises_both_arms_above_shoulder_height(dataset, map_dataset):
     for m in dataset['throwBasketball']:
         assert arm(m, 'l').max() > 75 and arm(m, 'r').max() > 75, m.source
+    for m in map_dataset['throwBasketball']:
         assert elbow(m, 'l').max() > 80 and elbow(m, 'r').max() > 80, m.source

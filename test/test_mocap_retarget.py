@@ -172,6 +172,8 @@ def test_skeleton_without_a_mapped_bone_is_rejected(tmp_path, mapping):
     take = tmp_path / 'noradius_01.amc'
     write_take(take, read_asf(asf), [{}])
     with pytest.raises(MapError, match="needs bone 'lradius'"):
+        load_motion(take, skeleton=asf, retarget='map')
+    with pytest.raises(MapError, match="noradius.asf: the skeleton lacks bones .'lradius'."):
         load_motion(take, skeleton=asf)
 
 

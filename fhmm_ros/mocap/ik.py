@@ -32,13 +32,13 @@ from .errors import AmcError
 from .kinematics import Pose
 from .robot import load_robot
 from .robot_fk import load_model, robot_tree
-from .segments import (BASIS, check_bones, LIMBS, robot_segments, SEGMENTS)
+from .segments import BASIS, check_bones, human_lengths, LIMBS, robot_segments, SEGMENTS
 from .timebase import resample_regular
 
 SKELETON_UP = np.array([0.0, 1.0, 0.0])
 SKELETON_FORWARD = np.array([0.0, 0.0, 1.0])
-DEFAULT_WEIGHTS = {'head': 0.5, 'head_up': 0.5, 'l_foot': 0.7, 'r_foot': 0.7}
-HAND_WEIGHT = 1.0
+DEFAULT_WEIGHTS = {'head': 0.5, 'head_up': 0.2, 'l_foot': 0.7, 'r_foot': 0.7}
+HAND_WEIGHT = 3.0
 ANKLE_WEIGHT = 0.5
 
 
@@ -77,7 +77,7 @@ class IKRetargeter:
 
     def __init__(self, robot=None, model=None, weights=None, hand_weight=HAND_WEIGHT,
                  ankle_weight=ANKLE_WEIGHT, smooth=0.05, max_speed=15.0, max_iter=12,
-                 tol=1e-5):
+                 tol=1e-4, chunk=4):
         self.robot = load_robot() if robot is None else robot
         self.model = load_model() if model is None else model
         self.tree = robot_tree(self.model, self.robot)
@@ -85,10 +85,14 @@ class IKRetargeter:
         self.segment_weights = np.array([weights.get(s.name, 1.0) for s in SEGMENTS])
         self.limb_weights = np.array([hand_weight if limb.endswith('hand') else ankle_weight
                                       for limb in LIMBS])
+        self._ws = np.sqrt(self.segment_weights)[:, None]
+        self._wl = np.sqrt(self.limb_weights)[:, None]
+        self._eye = np.eye(len(self.robot.joint_names))
         self.smooth = float(smooth)
         self.max_speed = float(max_speed)
         self.max_iter = int(max_iter)
         self.tol = float(tol)
+        self.chunk = int(chunk)
         # the chain (torso child) each joint belongs to, for per-limb seed choice
         chain = np.empty(len(self.robot.joint_names), dtype=int)
         for c, top in enumerate(self.tree.levels[0]):
@@ -132,61 +136,81 @@ class IKRetargeter:
         return mix, human_mix, moved, seg_chain, limb_chain
 
     def _residuals(self, q, target, target_pos, segs, mix, moved, q_ref, smooth):
-        rot, _ = self.tree.forward(q)
-        v = np.einsum('sab,sb->sa', rot[segs.joints], segs.vectors)
-        axes = np.einsum('jab,jb->ja', rot, self.tree.axes)
-        dv = np.cross(axes[None, :, :], v[:, None, :]) * moved[:, :, None]   # (S, J, 3)
-        ws = np.sqrt(self.segment_weights)[:, None]
-        wl = np.sqrt(self.limb_weights)[:, None]
-        r_dir = ws * (v - target)
-        r_pos = wl * (mix @ v - target_pos)
-        jac_dir = ws[:, :, None] * dv.transpose(0, 2, 1)                      # (S, 3, J)
-        jac_pos = wl[:, :, None] * np.einsum('ls,sjk->lkj', mix, dv)
-        residual = np.concatenate([r_dir.ravel(), r_pos.ravel(), smooth * (q - q_ref)])
-        jacobian = np.concatenate([jac_dir.reshape(-1, len(q)), jac_pos.reshape(-1, len(q)),
-                                   smooth * np.eye(len(q))])
+        """Return residuals (B, R), Jacobians (B, R, J) and the direction/limb parts."""
+        rot = self.tree.rotations(q)                                          # (B, J, 3, 3)
+        v = (rot[:, segs.joints] @ segs.vectors[:, :, None])[..., 0]          # (B, S, 3)
+        w = (rot @ self.tree.axes[:, :, None])[..., 0]                        # (B, J, 3)
+        # d v_s / d q_j = w_j x v_s for the joints j above segment s, else 0: (B, S, 3, J)
+        wt, vt = np.swapaxes(w, 1, 2)[:, None], v[..., None]
+        dv = np.stack([wt[:, :, 1] * vt[:, :, 2] - wt[:, :, 2] * vt[:, :, 1],
+                       wt[:, :, 2] * vt[:, :, 0] - wt[:, :, 0] * vt[:, :, 2],
+                       wt[:, :, 0] * vt[:, :, 1] - wt[:, :, 1] * vt[:, :, 0]], axis=2)
+        dv = dv * moved[:, None, :]
+        r_dir = self._ws * (v - target)
+        r_pos = self._wl * (mix @ v - target_pos)
+        jac_dir = self._ws[:, :, None] * dv
+        jac_pos = self._wl[:, :, None] * np.einsum('ls,bskj->blkj', mix, dv)
+        n_frames, n = q.shape
+        smooth = np.broadcast_to(np.asarray(smooth, dtype=float), (n_frames,))
+        residual = np.concatenate([r_dir.reshape(n_frames, -1), r_pos.reshape(n_frames, -1),
+                                   smooth[:, None] * (q - q_ref)], axis=1)
+        jacobian = np.concatenate([jac_dir.reshape(n_frames, -1, n),
+                                   jac_pos.reshape(n_frames, -1, n),
+                                   smooth[:, None, None] * self._eye], axis=1)
         return residual, jacobian, r_dir, r_pos
 
-    def _solve_frame(self, q, lo, hi, target, target_pos, segs, mix, moved, q_ref, smooth,
+    def _solve_batch(self, q, lo, hi, target, target_pos, segs, mix, moved, q_ref, smooth,
                      max_iter):
-        mu = 1e-3
+        """Projected Levenberg-Marquardt on B independent frames at once; returns q (B, J)."""
+        q = np.clip(q, lo, hi)
+        n_frames, n = q.shape
+        mu = np.full(n_frames, 1e-3)
+        active = np.ones(n_frames, dtype=bool)
         residual, jac, *_ = self._residuals(q, target, target_pos, segs, mix, moved, q_ref,
                                             smooth)
-        cost = residual @ residual
+        cost = np.einsum('br,br->b', residual, residual)
+        diag = np.arange(n)
         for _ in range(max_iter):
-            grad = jac.T @ residual
-            # bound-constrained: joints held at a bound by the gradient stay there
-            free = ~(((q <= lo + 1e-12) & (grad > 0)) | ((q >= hi - 1e-12) & (grad < 0)))
-            jtj = jac.T @ jac
-            step = np.zeros_like(q)
-            sub = jtj[np.ix_(free, free)]
-            sub[np.diag_indices_from(sub)] += mu * (1.0 + np.diag(sub))
-            step[free] = -np.linalg.solve(sub, grad[free])
+            grad = np.einsum('brj,br->bj', jac, residual)
+            hess = np.swapaxes(jac, 1, 2) @ jac
+            # bound-constrained: joints held at a bound by the gradient get no step
+            held = ((q <= lo + 1e-12) & (grad > 0)) | ((q >= hi - 1e-12) & (grad < 0))
+            hess[:, diag, diag] += mu[:, None] * (1.0 + hess[:, diag, diag])
+            if held.any():
+                hess = np.where(held[:, :, None] | held[:, None, :], 0.0, hess)
+                hess[:, diag, diag] = np.where(held, 1.0, hess[:, diag, diag])
+                grad = np.where(held, 0.0, grad)
+            step = -np.linalg.solve(hess, grad[..., None])[..., 0]
             q_new = np.clip(q + step, lo, hi)
             res_new, jac_new, *_ = self._residuals(q_new, target, target_pos, segs, mix, moved,
                                                    q_ref, smooth)
-            cost_new = res_new @ res_new
-            if cost_new <= cost:
-                moved_by = np.abs(q_new - q).max()
-                q, residual, jac, cost = q_new, res_new, jac_new, cost_new
-                mu = max(mu * 0.3, 1e-7)
-                if moved_by < self.tol:
-                    break
-            else:
-                mu *= 10.0
-                if mu > 1e6:
-                    break
+            cost_new = np.einsum('br,br->b', res_new, res_new)
+            better = (cost_new <= cost) & active
+            moved_by = np.abs(q_new - q).max(axis=1)
+            gain = cost - cost_new
+            q = np.where(better[:, None], q_new, q)
+            residual = np.where(better[:, None], res_new, residual)
+            jac = np.where(better[:, None, None], jac_new, jac)
+            done = better & ((moved_by < self.tol) | (gain < 1e-6 * cost))
+            cost = np.where(better, cost_new, cost)
+            mu = np.where(better, np.maximum(mu * 0.3, 1e-7), mu * 10.0)
+            active &= ~done & (mu < 1e6)
+            if not active.any():
+                break
         return q
 
     def solve(self, directions, skeleton, rate, source=None, frame_numbers=None):
         """
         Return joint angles (T, J) for actor directions {segment: (T, 3)} at `rate` Hz.
 
-        Raises AmcError naming `source` and the frame when a target is not finite or the
-        solver leaves a non-finite pose, so no NaN ever comes out.
+        Frames are solved in chunks of `chunk` consecutive frames, all started from the last
+        solution of the previous chunk (its warm start), which is also their smoothness
+        reference; frame i of a chunk may move (i + 1) * max_speed / rate from it, and a last
+        pass clips every frame to within max_speed / rate of its predecessor. Raises AmcError
+        naming `source` and the frame when a target is not finite or the solver leaves a
+        non-finite pose, so no NaN ever comes out.
         """
         segs = self.segments(skeleton)
-        from .segments import human_lengths
         mix, human_mix, moved, seg_chain, limb_chain = self._setup(segs, human_lengths(skeleton))
         names = [s.name for s in SEGMENTS]
         targets = np.stack([directions[n] for n in names], axis=1)       # (T, S, 3)
@@ -203,35 +227,44 @@ class IKRetargeter:
         if n_frames == 0:
             return out
         step = self.max_speed / float(rate)
-        # first frame: several seeds, the best kept limb by limb
-        best = None
-        for seed in self.seeds():
-            q = self._solve_frame(seed, lower, upper, targets[0], targets_pos[0], segs, mix,
-                                  moved, seed, 0.0, 200)
-            _, _, r_dir, r_pos = self._residuals(q, targets[0], targets_pos[0], segs, mix, moved,
-                                                 q, 0.0)
-            cost = (np.bincount(seg_chain, (r_dir ** 2).sum(1), minlength=len(self.tree.levels[0]))
-                    + np.bincount(limb_chain, (r_pos ** 2).sum(1),
-                                  minlength=len(self.tree.levels[0])))
-            if best is None:
-                best, best_cost = q.copy(), cost
-            else:
-                better = cost < best_cost - 1e-12
-                take = better[self.chains]
-                best[take] = q[take]
-                best_cost = np.where(better, cost, best_cost)
-        out[0] = best
-        q = best
-        for t in range(1, n_frames):
-            lo, hi = np.maximum(lower, q - step), np.minimum(upper, q + step)
-            q = self._solve_frame(q, lo, hi, targets[t], targets_pos[t], segs, mix, moved, q,
-                                  self.smooth, self.max_iter)
-            out[t] = q
+        out[0] = self._first_frame(targets[0], targets_pos[0], segs, mix, moved, seg_chain,
+                                   limb_chain)
+        q = out[0]
+        for start in range(1, n_frames, self.chunk):
+            stop = min(start + self.chunk, n_frames)
+            reach = step * np.arange(1, stop - start + 1)[:, None]
+            lo, hi = np.maximum(lower, q - reach), np.minimum(upper, q + reach)
+            guess = np.broadcast_to(q, lo.shape)
+            block = self._solve_batch(guess, lo, hi, targets[start:stop],
+                                      targets_pos[start:stop], segs, mix, moved, guess,
+                                      self.smooth, self.max_iter)
+            for i in range(len(block)):
+                q = np.clip(block[i], q - step, q + step)
+                out[start + i] = q
         if not np.isfinite(out).all():
             k = int(np.flatnonzero(~np.isfinite(out).all(axis=1))[0])
             raise AmcError(source or skeleton.path, None, f'frame {numbers[k]}: inverse '
                            'kinematics gave a non-finite pose')
         return out
+
+    def _first_frame(self, target, target_pos, segs, mix, moved, seg_chain, limb_chain):
+        """Solve the first frame from every seed and keep the best solution limb by limb."""
+        seeds = np.array(self.seeds())
+        lower = np.broadcast_to(self.robot.lower, seeds.shape)
+        upper = np.broadcast_to(self.robot.upper, seeds.shape)
+        tiled = np.broadcast_to(target, (len(seeds),) + target.shape)
+        tiled_pos = np.broadcast_to(target_pos, (len(seeds),) + target_pos.shape)
+        solved = self._solve_batch(seeds, lower, upper, tiled, tiled_pos, segs, mix, moved,
+                                   seeds, 0.0, 30)
+        _, _, r_dir, r_pos = self._residuals(solved, tiled, tiled_pos, segs, mix, moved,
+                                             solved, 0.0)
+        n_chains = len(self.tree.levels[0])
+        cost = np.zeros((len(seeds), n_chains))
+        for b in range(len(seeds)):
+            cost[b] = (np.bincount(seg_chain, (r_dir[b] ** 2).sum(1), minlength=n_chains)
+                       + np.bincount(limb_chain, (r_pos[b] ** 2).sum(1), minlength=n_chains))
+        best = np.argmin(cost, axis=0)                    # seed per chain
+        return solved[best[self.chains], np.arange(len(self.chains))]
 
 
 _DEFAULT = {}

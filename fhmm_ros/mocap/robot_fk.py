@@ -55,6 +55,7 @@ class RobotTree:
     levels: tuple             # joint indices grouped by depth, torso children first
     ancestors: np.ndarray     # (J, J) bool: [b, j] True when joint j moves body b (j == b too)
     body_ids: tuple           # MuJoCo body id of each joint's body
+    skews: tuple              # (K, K @ K) of the axes, for Rodrigues' formula
 
     def forward(self, q):
         """Return rotations (..., J, 3, 3) and origins (..., J, 3) of the bodies, torso frame."""
@@ -79,9 +80,30 @@ class RobotTree:
                                   + np.einsum('...jab,...jb->...ja', prot, base[..., level, :]))
         return rot, pos
 
+    def rotations(self, q):
+        """Return each body's rotation matrix, (..., J, 3, 3), for poses q (..., J)."""
+        k, k2 = self.skews
+        q = np.asarray(q, dtype=float)
+        local = self.rest @ (np.eye(3) + np.sin(q)[..., None, None] * k
+                             + (1.0 - np.cos(q))[..., None, None] * k2)
+        rot = np.empty_like(local)
+        first = self.levels[0]
+        rot[..., first, :, :] = local[..., first, :, :]
+        for level in self.levels[1:]:
+            rot[..., level, :, :] = rot[..., self.parents[level], :, :] @ local[..., level, :, :]
+        return rot
+
     def world_axes(self, rot):
         """Return the joint axes (..., J, 3) in the torso frame from `forward`'s rotations."""
         return np.einsum('...jab,jb->...ja', rot, self.axes)
+
+
+def _skews(axes):
+    """Return the skew (cross-product) matrices K of unit axes (J, 3), and K @ K."""
+    k = np.zeros((len(axes), 3, 3))
+    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
+    k[:, 1, 0], k[:, 2, 0], k[:, 2, 1] = axes[:, 2], -axes[:, 1], axes[:, 0]
+    return k, k @ k
 
 
 def _tree_order(parents):
@@ -151,4 +173,5 @@ def robot_tree(model=None, robot=None):
         array.setflags(write=False)
     return RobotTree(joint_names=robot.joint_names, parents=arrays[0], offsets=arrays[1],
                      rest=arrays[2], anchors=arrays[3], axes=arrays[4], levels=levels,
-                     ancestors=ancestors, body_ids=tuple(r[2] for r in rows))
+                     ancestors=ancestors, body_ids=tuple(r[2] for r in rows),
+                     skews=_skews(arrays[4]))

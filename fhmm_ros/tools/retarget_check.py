@@ -1,0 +1,118 @@
+"""
+Check how faithfully a dataset's takes are retargeted to the robot (fhmm_ros.mocap.fidelity).
+
+    python -m fhmm_ros.tools.retarget_check ../shared/data/hdm05 --retarget map ik
+    python -m fhmm_ros.tools.retarget_check ../shared/data/hdm05 --subset --performers bd
+
+Prints, per retargeting method, each segment's direction error p50/p95 (deg; the actor's own
+forward kinematics against MuJoCo's at the retargeted angles), hand and ankle position errors
+relative to limb length, the % of frames with a joint outside the limits and the largest joint
+step between frames. Exit status 0, or 2 on bad input.
+"""
+import argparse
+import collections
+import pathlib
+import sys
+import time
+
+
+def parser():
+    """Return the command-line parser."""
+    p = argparse.ArgumentParser(prog='retarget_check', description=__doc__.split('\n')[1])
+    p.add_argument('root', help='dataset root: class folders of .amc takes, skeletons in asf/')
+    p.add_argument('--retarget', nargs='+', choices=('ik', 'map'), default=['map', 'ik'],
+                   help='methods to check (default: map ik)')
+    p.add_argument('--rate', type=float, default=30.0, help='output frame rate, Hz (30)')
+    p.add_argument('--subset', action='store_true',
+                   help='only the first take of each class and performer')
+    p.add_argument('--performers', nargs='+', default=None,
+                   help='only takes whose skeleton stem ends with one of these (e.g. bd)')
+    p.add_argument('--hand-weight', type=float, default=None,
+                   help='IK weight of the hand position term (default: the library value)')
+    return p
+
+
+def select_takes(root, subset=False, performers=None):
+    """Return [(take, skeleton path)] of a dataset root, optionally one per class/performer."""
+    from fhmm_ros.mocap.dataset import class_folders, find_skeleton, takes
+    chosen = []
+    for folder in class_folders(root):
+        seen = collections.Counter()
+        for take in takes(folder):
+            asf = find_skeleton(take)
+            who = asf.stem.split('_')[-1]
+            if performers and who not in performers:
+                continue
+            if subset and seen[asf]:
+                continue
+            seen[asf] += 1
+            chosen.append((take, asf))
+    return chosen
+
+
+def check(chosen, methods, rate, hand_weight=None, out=sys.stdout):
+    """Retarget each take by each method, return {method: summary} and print the table."""
+    from fhmm_ros.mocap import fidelity, ik, load_motion
+    from fhmm_ros.mocap.amc import read_amc
+    from fhmm_ros.mocap.asf import read_asf
+    if hand_weight is not None:
+        ik._DEFAULT['ik'] = ik.IKRetargeter(hand_weight=hand_weight)
+    robot_fk = fidelity.RobotFK()
+    skeletons, results, seconds = {}, {m: [] for m in methods}, dict.fromkeys(methods, 0.0)
+    for take, asf in chosen:
+        if asf not in skeletons:
+            skeletons[asf] = read_asf(asf)
+        amc = read_amc(take, skeletons[asf])
+        for method in methods:
+            start = time.perf_counter()
+            motion = load_motion(take, rate=rate, skeleton=skeletons[asf], retarget=method)
+            seconds[method] += time.perf_counter() - start
+            results[method].append(fidelity.take_fidelity(amc, motion.positions, rate,
+                                                          robot_fk=robot_fk))
+    summaries = {m: fidelity.summarise(results[m]) for m in methods}
+    print_table(summaries, out)
+    for m in methods:
+        print(f'{m}: load + retarget {seconds[m]:.1f} s for {summaries[m]["frames"]} frames '
+              f'at {rate:g} Hz', file=out)
+    return summaries
+
+
+def print_table(summaries, out=sys.stdout):
+    """Print the p50/p95 of every figure, one column pair per method."""
+    methods = list(summaries)
+    first = summaries[methods[0]]
+    print(f'takes {first["takes"]}, frames {first["frames"]}', file=out)
+    head = ''.join(f'{m + " p50":>10}{m + " p95":>10}' for m in methods)
+    print(f'{"figure":<22}{head}', file=out)
+    for key, value in first.items():
+        if isinstance(value, tuple):
+            unit = 'deg' if not key.endswith(('hand', 'ankle')) else 'limb'
+            cells = ''.join(f'{summaries[m][key][0]:>10.3g}{summaries[m][key][1]:>10.3g}'
+                            for m in methods)
+            print(f'{key + " (" + unit + ")":<22}{cells}', file=out)
+    print(f'{"outside limits (%)":<22}' + ''.join(f'{summaries[m]["outside_pct"]:>20.2f}'
+                                                  for m in methods), file=out)
+    print(f'{"max joint step (rad)":<22}' + ''.join(f'{summaries[m]["max_step"]:>20.3f}'
+                                                    for m in methods), file=out)
+    for m in methods:
+        print(f'{m}: largest step in {pathlib.Path(summaries[m]["max_step_take"]).name}',
+              file=out)
+
+
+def main(argv=None):
+    """Run the check; exit status 0, 2 on bad input."""
+    args = parser().parse_args(argv)
+    from fhmm_ros.mocap import MocapError
+    try:
+        chosen = select_takes(args.root, args.subset, args.performers)
+        if not chosen:
+            raise MocapError(args.root, None, 'no takes selected')
+        check(chosen, args.retarget, args.rate, args.hand_weight)
+    except (MocapError, ValueError) as exc:
+        print(f'retarget_check: error: {exc}', file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
