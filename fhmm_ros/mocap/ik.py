@@ -76,7 +76,7 @@ class IKRetargeter:
     """The solver for one robot; `solve` works on any actor's directions."""
 
     def __init__(self, robot=None, model=None, weights=None, hand_weight=HAND_WEIGHT,
-                 ankle_weight=ANKLE_WEIGHT, smooth=0.05, max_speed=15.0, max_iter=12,
+                 ankle_weight=ANKLE_WEIGHT, smooth=0.02, max_speed=15.0, max_iter=12,
                  tol=1e-4, chunk=4):
         self.robot = load_robot() if robot is None else robot
         self.model = load_model() if model is None else model
@@ -249,6 +249,7 @@ class IKRetargeter:
 
     def _first_frame(self, target, target_pos, segs, mix, moved, seg_chain, limb_chain):
         """Solve the first frame from every seed and keep the best solution limb by limb."""
+        # seeds[1] is the neutral pose (arms down), the tie-break below relies on it
         seeds = np.array(self.seeds())
         lower = np.broadcast_to(self.robot.lower, seeds.shape)
         upper = np.broadcast_to(self.robot.upper, seeds.shape)
@@ -263,6 +264,11 @@ class IKRetargeter:
         for b in range(len(seeds)):
             cost[b] = (np.bincount(seg_chain, (r_dir[b] ** 2).sum(1), minlength=n_chains)
                        + np.bincount(limb_chain, (r_pos[b] ** 2).sum(1), minlength=n_chains))
+        # equivalent branches (an arm turned by pi about both shoulder axes) cost the same:
+        # prefer the one nearer the neutral pose (arms hanging down)
+        near = (solved - seeds[1]) ** 2
+        for b in range(len(seeds)):
+            cost[b] += 1e-4 * np.bincount(self.chains, near[b], minlength=n_chains)
         best = np.argmin(cost, axis=0)                    # seed per chain
         return solved[best[self.chains], np.arange(len(self.chains))]
 
