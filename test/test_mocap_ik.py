@@ -1,6 +1,7 @@
 """
-IK retargeting: the robot FK against MuJoCo, the Jacobians against finite differences, the
-solver against poses the robot itself produced, the limits and speed bound, and bad input.
+IK retargeting: FK and Jacobians against oracles, the solver against the robot's own poses.
+
+Also the limits and the speed bound, and bad input.
 
 Oracles: MuJoCo's mj_kinematics (robot FK), central differences (Jacobians), and targets made
 by the robot's own FK from known joint angles (a reachable trajectory must be matched).
