@@ -20,7 +20,8 @@ import numpy as np
 from .human_fk import HumanPose
 from .robot import load_robot
 from .robot_fk import load_model, robot_tree, TORSO
-from .segments import BASIS, check_bones, LIMBS, robot_segments, SEGMENTS
+from .segments import (BASIS, check_bones, KNEE_AXIS, LIMBS, robot_segments, SEGMENTS,
+                       sole_normal)
 
 LIMB_BONES = {'l_hand': ('lhumerus', 'lradius'), 'r_hand': ('rhumerus', 'rradius'),
               'l_ankle': ('lfemur', 'ltibia'), 'r_ankle': ('rfemur', 'rtibia')}
@@ -53,6 +54,10 @@ def human_segments(pose):
             d = pose.axis(s.bone, s.frame, [0.0, 0.0, 1.0])
         elif s.kind == 'up':
             d = pose.axis(s.bone, s.frame, [0.0, 1.0, 0.0])
+        elif s.kind == 'sole':
+            tibia = s.bone[0] + 'tibia'
+            d = sole_normal(pose.direction(s.bone, s.frame),
+                            pose.axis(tibia, s.frame, pose.frame_axis(tibia, KNEE_AXIS)))
         else:
             d = pose.direction(s.bone, s.frame)
         directions[s.name] = d @ BASIS.T

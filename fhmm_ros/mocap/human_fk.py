@@ -84,6 +84,12 @@ class HumanPose:
         relative = self.rotations[frame].inv() * self.rotations[bone]
         return relative.apply(np.asarray(axis, dtype=float))
 
+    def frame_axis(self, bone, axis):
+        """Return a vector given in a bone's `axis` frame C (e.g. its rx axis) in rest axes."""
+        spec = self.skeleton.bones[bone]
+        frame = _fixed_axes(spec.axis_order, np.array([spec.axis]))
+        return frame.apply(np.asarray(axis, dtype=float))[0]
+
     def point(self, bone, frame, origin):
         """Return the end of `bone` relative to the start of `origin`, in `frame`'s axes."""
         return self.rotations[frame].inv().apply(self.ends[bone] - self.starts[origin])

@@ -29,15 +29,17 @@ limits force (e.g. an arm circling past the shoulder pitch limit) from becoming 
 import numpy as np
 
 from .errors import AmcError
-from .kinematics import Pose
+from .kinematics import axis_frame, Pose
 from .robot import load_robot
 from .robot_fk import load_model, robot_tree
-from .segments import BASIS, check_bones, human_lengths, LIMBS, robot_segments, SEGMENTS
+from .segments import (BASIS, check_bones, human_lengths, KNEE_AXIS, LIMBS, robot_segments,
+                       SEGMENTS, sole_normal)
 from .timebase import resample_regular
 
 SKELETON_UP = np.array([0.0, 1.0, 0.0])
 SKELETON_FORWARD = np.array([0.0, 0.0, 1.0])
-DEFAULT_WEIGHTS = {'head': 0.5, 'head_up': 0.2, 'l_foot': 0.7, 'r_foot': 0.7}
+DEFAULT_WEIGHTS = {'head': 0.5, 'head_up': 0.2, 'l_foot': 0.7, 'r_foot': 0.7, 'l_sole': 0.3,
+                   'r_sole': 0.3}
 HAND_WEIGHT = 3.0
 ANKLE_WEIGHT = 0.5
 
@@ -50,16 +52,21 @@ def human_directions(amc):
     check computes them again, independently, in fhmm_ros.mocap.human_fk.
     """
     pose = Pose(amc)
+    bones = amc.skeleton.bones
     out = {}
     for s in SEGMENTS:
         rotation = pose.relative(s.frame, s.bone)
         if s.kind == 'facing':
-            rest = SKELETON_FORWARD
+            out[s.name] = (rotation @ SKELETON_FORWARD) @ BASIS.T
         elif s.kind == 'up':
-            rest = SKELETON_UP
+            out[s.name] = (rotation @ SKELETON_UP) @ BASIS.T
+        elif s.kind == 'sole':
+            tibia = s.bone[0] + 'tibia'
+            knee = pose.relative(s.frame, tibia) @ (axis_frame(bones[tibia]) @ KNEE_AXIS)
+            foot = rotation @ np.asarray(bones[s.bone].direction)
+            out[s.name] = sole_normal(foot, knee) @ BASIS.T
         else:
-            rest = np.asarray(amc.skeleton.bones[s.bone].direction)
-        out[s.name] = (rotation @ rest) @ BASIS.T
+            out[s.name] = (rotation @ np.asarray(bones[s.bone].direction)) @ BASIS.T
     return out
 
 
@@ -68,7 +75,8 @@ def resample_directions(directions, source_rate, rate):
     out = {}
     for name, d in directions.items():
         r = resample_regular(d, source_rate, rate)
-        out[name] = r / np.linalg.norm(r, axis=1, keepdims=True)
+        norm = np.linalg.norm(r, axis=1, keepdims=True)
+        out[name] = np.where(norm > 1e-12, r / np.maximum(norm, 1e-300), 0.0)
     return out
 
 

@@ -11,6 +11,13 @@ compared at one scale whatever their sizes.
 
 The head is compared by where it faces (the head frame's forward axis: the skeleton's +z, the
 robot's +x) and by its up axis (skeleton +y, robot +z); the `head` figure reported is the facing.
+The feet are compared by the foot bone (ankle to toes) and by a sole normal (`*_sole`): the
+foot direction alone leaves the ankle roll free. The actor has no ankle roll (the foot turns
+about the shank's knee axis and about the shank), so the sole normal is taken as foot x knee
+axis (the tibia's rx axis), which is up-and-back at rest; on the robot the same vector of its
+foot frame. The foot bone's own twist is not used: some HDM05 takes store the foot turned by
+pi about its own axis (e.g. rfoot rx, rz near -200 deg), which leaves its direction right but
+its frame upside down.
 """
 from dataclasses import dataclass
 
@@ -33,7 +40,7 @@ class Segment:
     frame: str          # actor bone whose frame is the body frame: 'root' or 'thorax'
     bone: str           # actor bone (its start-to-end direction), or 'head' for the head axes
     joint: str          # robot joint whose body carries the vector
-    kind: str = 'bone'  # 'bone', 'facing' or 'up' (head axes)
+    kind: str = 'bone'  # 'bone', 'facing' or 'up' (head axes), 'sole' (foot x knee axis)
 
 
 SEGMENTS = (
@@ -49,6 +56,8 @@ SEGMENTS = (
     Segment('r_thigh', 'root', 'rfemur', 'r_hip_pitch'),
     Segment('r_shank', 'root', 'rtibia', 'r_knee'),
     Segment('r_foot', 'root', 'rfoot', 'r_ank_roll'),
+    Segment('l_sole', 'root', 'lfoot', 'l_ank_roll', 'sole'),
+    Segment('r_sole', 'root', 'rfoot', 'r_ank_roll', 'sole'),
 )
 # end effector: (segment nearer the body, outer segment)
 LIMBS = {'l_hand': ('l_upper_arm', 'l_forearm'), 'r_hand': ('r_upper_arm', 'r_forearm'),
@@ -75,6 +84,16 @@ def check_bones(skeleton):
         if skeleton.bones[bone].length <= 0:
             raise MapError(skeleton.path, skeleton.bones[bone].line, f'bone {bone!r} has no '
                            'length, so it has no direction to match')
+
+
+KNEE_AXIS = np.array([1.0, 0.0, 0.0])     # the tibia's rx axis, in its own axis frame
+
+
+def sole_normal(foot, knee):
+    """Return unit foot x knee axis (T, 3), rows where the two are parallel left at zero."""
+    n = np.cross(foot, knee)
+    norm = np.linalg.norm(n, axis=-1, keepdims=True)
+    return np.where(norm > 1e-9, n / np.maximum(norm, 1e-300), 0.0)
 
 
 def foot_vector(skeleton, side):
@@ -126,6 +145,9 @@ def robot_segments(tree, model, skeleton):
             u = np.array([1.0, 0.0, 0.0])
         elif s.kind == 'up':
             u = np.array([0.0, 0.0, 1.0])
+        elif s.kind == 'sole':
+            u = np.cross(foot_vector(skeleton, s.name[0]), [0.0, 1.0, 0.0])
+            u = u / np.linalg.norm(u)
         elif s.name.endswith('foot'):
             u = foot_vector(skeleton, s.name[0])
         elif s.name in _ROBOT_LINKS:
