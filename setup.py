@@ -45,6 +45,8 @@ setup(
             'evaluate = fhmm_ros.tools.evaluate:main',
             'adapt = fhmm_ros.tools.adapt:main',
             'evaluate_hybrid = fhmm_ros.tools.evaluate_hybrid:main',
+            'render = fhmm_ros.tools.render:main',
+            'retarget_check = fhmm_ros.tools.retarget_check:main',
         ],
     },
 )

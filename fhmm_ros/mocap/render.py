@@ -4,9 +4,10 @@ Pictures of a motion: the actor as a stick figure beside the OP3 rendered by MuJ
 Both are drawn in one world frame (robot axes: x forward, y left, z up) through one orthographic
 camera (same azimuth, elevation and extent): the stick figure by projecting the actor's joints
 with the camera's own right/up vectors as MuJoCo reports them, the robot by mujoco.Renderer
-(headless: MUJOCO_GL=egl). The robot's torso takes the actor's pelvis orientation and, scaled
-by leg length, its height, so a squat goes down and a lie-down lies down on both sides; the
-heading of the first frame is turned to face the camera.
+(headless: MUJOCO_GL=egl). The robot's torso takes the orientation half way between the
+actor's pelvis and thorax (the OP3 has no waist; IK matches its legs to the pelvis and its arms
+to the thorax) and, scaled by standing height, the pelvis height, so a squat goes down and a
+lie-down lies down on both sides; the heading of the first frame is turned to face the camera.
 
     frames = render_frames(positions, rate, take=amc)      # list of (human, robot) RGB arrays
     strip(frames, times).save('squat.png'); save_gif(frames, 'squat.gif', fps=10)
@@ -16,14 +17,15 @@ With no take (a generated motion), only the robot row is drawn, at the standing 
 import os
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from .human_fk import HumanPose
 from .robot import load_robot, model_path
 from .segments import BASIS
 
 ROBOT_STANDING_HEIGHT = 0.30     # torso origin above the floor of the standing OP3 (model: 0.3)
-LOOKAT = np.array([0.0, 0.0, 0.17])
-EXTENT = 0.62                    # metres shown vertically
+LOOKAT = np.array([0.0, 0.0, 0.21])
+EXTENT = 0.76                    # metres shown vertically
 LEFT, RIGHT, MIDDLE = '#1f6fd1', '#d1361f', '#555555'
 ROBOT_RGBA = (0.78, 0.76, 0.70, 1.0)
 
@@ -55,11 +57,15 @@ class ActorFrames:
         height = _standing_height(self.skeleton)
         self.scale = ROBOT_STANDING_HEIGHT / height if height > 0 else 1.0
         root = pose.starts['root'][self.index]
-        # the pelvis orientation in robot world axes; the first frame's heading faces +x
-        pelvis = BASIS @ pose.rotations['root'][self.index].as_matrix() @ BASIS.T
-        forward = pelvis[0, :, 0]
+        # the robot's one torso stands for the actor's pelvis (legs) and thorax (arms): it
+        # takes the rotation half way between them; the first frame's heading faces +x
+        pelvis = pose.rotations['root'][self.index]
+        bend = (pelvis.inv() * pose.rotations['thorax'][self.index]).as_rotvec()
+        torso = (pelvis * Rotation.from_rotvec(0.5 * bend)).as_matrix()
+        torso = BASIS @ torso @ BASIS.T
+        forward = torso[0, :, 0]
         self.turn = _yaw_matrix(-np.arctan2(forward[1], forward[0]))
-        self.pelvis = self.turn @ pelvis
+        self.torso = self.turn @ torso
         centre = root * np.array([1.0, 0.0, 1.0])       # keep height, drop the walk
         self.bones = []
         for bone in self.skeleton.bones:
@@ -119,7 +125,6 @@ class RobotRenderer:
 
     def render(self, q, orientation=None, height=ROBOT_STANDING_HEIGHT):
         """Return an RGB image (size, size, 3) of the robot at joint angles q."""
-        from scipy.spatial.transform import Rotation
         self.data.qpos[:] = self.model.qpos0
         self.data.qpos[:3] = [0.0, 0.0, height]
         if orientation is not None:
@@ -176,7 +181,7 @@ def render_frames(positions, rate, take=None, picks=None, size=200, renderer=Non
             if actor is not None:
                 j = min(k, len(actor) - 1)
                 image = draw_actor(actor, j, right, up, renderer.size)
-                robot = renderer.render(positions[k], actor.pelvis[j],
+                robot = renderer.render(positions[k], actor.torso[j],
                                         max(actor.height[j], 0.08))
             else:
                 image, robot = None, renderer.render(positions[k])

@@ -50,25 +50,34 @@ def select_takes(root, subset=False, performers=None):
     return chosen
 
 
-def check(chosen, methods, rate, hand_weight=None, out=sys.stdout):
+def check(chosen, methods, rate, hand_weight=None, out=None):
     """Retarget each take by each method, return {method: summary} and print the table."""
+    out = sys.stdout if out is None else out
     from fhmm_ros.mocap import fidelity, ik, load_motion
     from fhmm_ros.mocap.amc import read_amc
     from fhmm_ros.mocap.asf import read_asf
+    previous = ik._DEFAULT.get('ik')
     if hand_weight is not None:
         ik._DEFAULT['ik'] = ik.IKRetargeter(hand_weight=hand_weight)
     robot_fk = fidelity.RobotFK()
     skeletons, results, seconds = {}, {m: [] for m in methods}, dict.fromkeys(methods, 0.0)
-    for take, asf in chosen:
-        if asf not in skeletons:
-            skeletons[asf] = read_asf(asf)
-        amc = read_amc(take, skeletons[asf])
-        for method in methods:
-            start = time.perf_counter()
-            motion = load_motion(take, rate=rate, skeleton=skeletons[asf], retarget=method)
-            seconds[method] += time.perf_counter() - start
-            results[method].append(fidelity.take_fidelity(amc, motion.positions, rate,
-                                                          robot_fk=robot_fk))
+    try:
+        for take, asf in chosen:
+            if asf not in skeletons:
+                skeletons[asf] = read_asf(asf)
+            amc = read_amc(take, skeletons[asf])
+            for method in methods:
+                start = time.perf_counter()
+                motion = load_motion(take, rate=rate, skeleton=skeletons[asf],
+                                     retarget=method)
+                seconds[method] += time.perf_counter() - start
+                results[method].append(fidelity.take_fidelity(amc, motion.positions, rate,
+                                                              robot_fk=robot_fk))
+    finally:
+        if hand_weight is not None:
+            ik._DEFAULT.pop('ik', None)
+            if previous is not None:
+                ik._DEFAULT['ik'] = previous
     summaries = {m: fidelity.summarise(results[m]) for m in methods}
     print_table(summaries, out)
     for m in methods:
@@ -77,8 +86,9 @@ def check(chosen, methods, rate, hand_weight=None, out=sys.stdout):
     return summaries
 
 
-def print_table(summaries, out=sys.stdout):
+def print_table(summaries, out=None):
     """Print the p50/p95 of every figure, one column pair per method."""
+    out = sys.stdout if out is None else out
     methods = list(summaries)
     first = summaries[methods[0]]
     print(f'takes {first["takes"]}, frames {first["frames"]}', file=out)
