@@ -7,21 +7,25 @@ For each output frame the joint angles q minimise
 
 subject to the joint limits of op3.yaml and |q - q_prev| <= max_speed / rate per joint, where
 d_s is the actor's direction of segment s (fhmm_ros.mocap.segments: upper arm, forearm, thigh,
-shank, foot in the body frame, head facing and up) and R_s(q) u_s the robot's, p_l and h_l the
-hand (wrist) and ankle positions relative to limb length (robot and actor), and q_prev the
-previous frame's solution. The solver is a projected Levenberg-Marquardt on the robot's own
+shank, foot and sole normal in the body frame, head facing and up) and R_s(q) u_s the robot's,
+p_l and h_l the hand (wrist) and ankle positions relative to limb length (robot and actor), and
+q_prev the previous frame's solution. The solver is a projected Levenberg-Marquardt on the robot's own
 forward kinematics (fhmm_ros.mocap.robot_fk, checked against MuJoCo) with analytic Jacobians
 (d(R u)/dq_j = a_j x R u for each hinge axis a_j above the segment), warm-started from the
-previous frame, so the solution follows one branch through time; the first frame is solved from
-a few seeds and the best is kept per limb.
+previous solution (frames go in chunks of `chunk` solved together from the previous chunk's
+last frame, see IKRetargeter.solve), so the solution follows one branch through time; the first
+frame is solved from a few seeds and the best is kept per limb.
 
-The arm trade-off: the OP3 arm has 3 joints (no upper-arm twist), so a bent human elbow whose
-bending plane the shoulder cannot reproduce leaves upper arm and forearm not both reachable.
-What matters for where the hand goes is the hand position, so the two directions keep weight 1
-and the hand position term (the length-weighted sum of both) gets `hand_weight`: the solver then
-gives up direction error on the segment whose error moves the hand least. The default weight is
-the one of a sweep on performer bd only (bench/retarget_speed.py --sweep-hand shows it; docs/
-data.md lists the figures) with the lowest hand p95 whose arm directions stay below 25 deg p95.
+The arm trade-off: the OP3 arm has 3 joints and its shoulder roll and elbow axes are parallel,
+so upper arm and forearm always lie in a plane through the shoulder's lateral axis; a human
+elbow bent forward with the arm down cannot be copied, and upper arm and forearm are then not
+both reachable. What a viewer (and a task) sees is where the hand goes, so both directions keep
+weight 1 and the hand position term (the length-weighted sum of both) gets `hand_weight`: the
+solver gives up direction error where it moves the hand least. The default, 3, was chosen from
+the hand's position error on performer bd only (retarget_check --performers bd --subset
+--hand-weight W, W in 0, 1, 3, 10; table in docs/data.md): the largest weight that keeps every
+arm direction's p95 within 6 deg of the direction-only solution (W = 0), while it cuts the
+hand p95 by a third to a half.
 
 The speed bound (default 15 rad/s, 0.5 rad per 30 Hz frame) keeps a branch change that the
 limits force (e.g. an arm circling past the shoulder pitch limit) from becoming a jump.
