@@ -9,8 +9,9 @@ subject to the joint limits of op3.yaml and |q - q_prev| <= max_speed / rate per
 d_s is the actor's direction of segment s (fhmm_ros.mocap.segments: upper arm, forearm, thigh,
 shank, foot and sole normal in the body frame, head facing and up) and R_s(q) u_s the
 robot's, p_l and h_l the hand (wrist) and ankle positions relative to limb length (robot and
-actor), and q_prev the previous frame's solution. The solver is a projected Levenberg-Marquardt on the robot's own
-forward kinematics (fhmm_ros.mocap.robot_fk, checked against MuJoCo) with analytic Jacobians
+actor), and q_prev the previous frame's solution. The solver is a projected
+Levenberg-Marquardt on the robot's own forward kinematics (fhmm_ros.mocap.robot_fk, checked
+against MuJoCo) with analytic Jacobians
 (d(R u)/dq_j = a_j x R u for each hinge axis a_j above the segment), warm-started from the
 previous solution (frames go in chunks of `chunk` solved together from the previous chunk's
 last frame, see IKRetargeter.solve), so the solution follows one branch through time; the first
