@@ -7,6 +7,8 @@ import pytest
 # One DDS domain per test run, discovery limited to this host, so parallel runs never meet.
 os.environ.setdefault('ROS_DOMAIN_ID', str(1 + os.getpid() % 200))
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+# MuJoCo picks its OpenGL platform when first imported: headless EGL for every test.
+os.environ.setdefault('MUJOCO_GL', 'egl')
 if 'VIRTUAL_ENV' in os.environ:
     os.environ.setdefault('AMENT_PREFIX_PATH', os.environ['VIRTUAL_ENV'])
 

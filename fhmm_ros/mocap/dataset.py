@@ -75,14 +75,15 @@ def _check_method(method):
 
 
 def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
-                source_rate=ACCLAIM_RATE, retarget='ik'):
+                source_rate=ACCLAIM_RATE, retarget='ik', retargeter=None):
     """
     Load one .amc take as a Motion of the humanoid at `rate` Hz.
 
     label defaults to the take's folder name (its class); skeleton to find_skeleton(path).
     retarget='ik' (default) solves inverse kinematics on the OP3 model within the joint limits
     at `rate` Hz (fhmm_ros.mocap.ik); retarget='map' applies the YAML map `mapping` (default
-    HDM05 -> OP3) at the source rate and resamples. Malformed files raise a MocapError.
+    HDM05 -> OP3) at the source rate and resamples; retargeter replaces the default
+    IKRetargeter (other weights). Malformed files raise a MocapError.
     """
     method = _check_method(retarget)
     path = pathlib.Path(path)
@@ -93,7 +94,7 @@ def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
     amc = read_amc(path, skeleton)
     if method == 'ik':
         from .ik import default_retargeter, retarget_ik
-        solver = default_retargeter()
+        solver = retargeter if retargeter is not None else default_retargeter()
         positions = retarget_ik(amc, rate, source_rate, solver)
         names = solver.robot.joint_names
     else:

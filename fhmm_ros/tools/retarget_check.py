@@ -56,28 +56,20 @@ def check(chosen, methods, rate, hand_weight=None, out=None):
     from fhmm_ros.mocap import fidelity, ik, load_motion
     from fhmm_ros.mocap.amc import read_amc
     from fhmm_ros.mocap.asf import read_asf
-    previous = ik._DEFAULT.get('ik')
-    if hand_weight is not None:
-        ik._DEFAULT['ik'] = ik.IKRetargeter(hand_weight=hand_weight)
+    solver = ik.IKRetargeter(hand_weight=hand_weight) if hand_weight is not None else None
     robot_fk = fidelity.RobotFK()
     skeletons, results, seconds = {}, {m: [] for m in methods}, dict.fromkeys(methods, 0.0)
-    try:
-        for take, asf in chosen:
-            if asf not in skeletons:
-                skeletons[asf] = read_asf(asf)
-            amc = read_amc(take, skeletons[asf])
-            for method in methods:
-                start = time.perf_counter()
-                motion = load_motion(take, rate=rate, skeleton=skeletons[asf],
-                                     retarget=method)
-                seconds[method] += time.perf_counter() - start
-                results[method].append(fidelity.take_fidelity(amc, motion.positions, rate,
-                                                              robot_fk=robot_fk))
-    finally:
-        if hand_weight is not None:
-            ik._DEFAULT.pop('ik', None)
-            if previous is not None:
-                ik._DEFAULT['ik'] = previous
+    for take, asf in chosen:
+        if asf not in skeletons:
+            skeletons[asf] = read_asf(asf)
+        amc = read_amc(take, skeletons[asf])
+        for method in methods:
+            start = time.perf_counter()
+            motion = load_motion(take, rate=rate, skeleton=skeletons[asf], retarget=method,
+                                 retargeter=solver)
+            seconds[method] += time.perf_counter() - start
+            results[method].append(fidelity.take_fidelity(amc, motion.positions, rate,
+                                                          robot_fk=robot_fk))
     summaries = {m: fidelity.summarise(results[m]) for m in methods}
     print_table(summaries, out)
     for m in methods:
