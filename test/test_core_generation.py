@@ -1,8 +1,10 @@
-"""Generation: greedy paths of paper Fig. 6 on hand-built chains, sampling, Viterbi replay."""
+"""Generation: greedy paths of paper Fig. 6, timed paths on the joint chain, sampling, replay."""
 from fhmm_ros.core import FactorialHMM, GaussianHMM
-from fhmm_ros.core.generation import (emit_means, greedy_chain_path, greedy_generate,
-                                      greedy_states, sample_generate, stay_duration,
-                                      viterbi_generate)
+from fhmm_ros.core.generation import (emit_means, end_weights, expected_generate,
+                                      fixed_length_viterbi, greedy_chain_path, greedy_generate,
+                                      greedy_states, joint_transmat, median_generate,
+                                      median_path, sample_generate,
+                                      stay_duration, viterbi_generate, viterbi_length_generate)
 import numpy as np
 import pytest
 
@@ -134,3 +136,101 @@ def test_greedy_caps_a_near_absorbing_state_at_max_frames():
     assert path.tolist() == [0, 0] + [1] * 48
     model = hand_hmm(A, [[0.0], [1.0], [2.0]])
     assert greedy_generate(model, max_frames=50).shape == (50, 1)
+
+
+# -- timed generation: oracles by enumerating every joint path ---------------------------------
+def tiny_fhmm(seed=0):
+    """Two left-to-right chains of 3 states with random stays and 2-D means."""
+    rng = np.random.default_rng(seed)
+    model = FactorialHMM(n_chains=2, n_states=3)
+    model.startprob_ = [np.eye(3)[0], np.eye(3)[0]]
+    model.transmat_ = [bakis(rng.uniform(0.3, 0.8, 3)), bakis(rng.uniform(0.3, 0.8, 3))]
+    model.means_ = [rng.normal(size=(3, 2)), rng.normal(size=(3, 2))]
+    model.covars_ = np.ones(2)
+    return model
+
+
+def enumerate_paths(model, T, end):
+    """Every joint path of T frames with its prior probability times the end weight."""
+    import itertools
+    (p1, p2), (A1, A2) = model.startprob_, model.transmat_
+    paths, weights = [], []
+    for s1 in itertools.product(range(3), repeat=T):
+        for s2 in itertools.product(range(3), repeat=T):
+            w = p1[s1[0]] * p2[s2[0]]
+            for t in range(1, T):
+                w *= A1[s1[t - 1], s1[t]] * A2[s2[t - 1], s2[t]]
+            w *= end[s1[-1] * 3 + s2[-1]]
+            paths.append(np.stack([s1, s2], axis=1))
+            weights.append(w)
+    return paths, np.asarray(weights)
+
+
+def test_joint_transmat_is_the_product_of_the_chain_transitions():
+    model = tiny_fhmm()
+    A = joint_transmat(model.transmat_)
+    A1, A2 = model.transmat_
+    for i, j, k, m in [(0, 0, 1, 2), (1, 2, 2, 2), (0, 1, 0, 1)]:
+        assert A[i * 3 + j, k * 3 + m] == pytest.approx(A1[i, k] * A2[j, m])
+    np.testing.assert_allclose(A.sum(axis=1), 1.0)
+
+
+@pytest.mark.parametrize('end', [None, 'last', 'weights'])
+def test_expected_generate_is_the_mean_over_every_path_ending_in_the_end_states(end):
+    model = tiny_fhmm(1)
+    T = 4
+    e = np.random.default_rng(2).uniform(size=9) if end == 'weights' else end
+    paths, w = enumerate_paths(model, T, end_weights(model, e))
+    X, gamma = expected_generate(model, T, e, return_posteriors=True)
+    oracle = sum(wi * emit_means(model, p) for p, wi in zip(paths, w)) / w.sum()
+    np.testing.assert_allclose(X, oracle, atol=1e-12)
+    np.testing.assert_allclose(gamma.sum(axis=1), 1.0)
+
+
+def test_fixed_length_viterbi_is_the_most_likely_path_to_the_end_states():
+    model = tiny_fhmm(3)
+    e = np.random.default_rng(4).uniform(size=9)
+    for T in (3, 4):
+        paths, w = enumerate_paths(model, T, end_weights(model, e))
+        states = fixed_length_viterbi(model, T, e)
+        assert states.shape == (T, 2)
+        best = paths[int(np.argmax(w))]
+        np.testing.assert_array_equal(states, best)
+
+
+def test_last_end_makes_both_chains_arrive_at_the_final_frame():
+    model = tiny_fhmm(5)
+    states = fixed_length_viterbi(model, 6, 'last')
+    assert states[-1].tolist() == [2, 2]
+    X, gamma = expected_generate(model, 6, 'last', return_posteriors=True)
+    assert gamma[-1, 8] == pytest.approx(1.0)
+    np.testing.assert_allclose(X[-1], model.means_[0][2] + model.means_[1][2])
+
+
+def test_an_end_no_path_of_that_length_reaches_is_refused():
+    model = tiny_fhmm()   # left-to-right without skips: the last states need 3 frames
+    with pytest.raises(ValueError, match='no path'):
+        expected_generate(model, 2, 'last')
+    with pytest.raises(ValueError, match='no path'):
+        fixed_length_viterbi(model, 2, 'last')
+    with pytest.raises(ValueError, match='end weights'):
+        expected_generate(model, 4, np.ones(4))
+    with pytest.raises(ValueError, match='n_frames'):
+        viterbi_length_generate(model, 0)
+
+
+def test_median_path_enters_each_state_when_half_the_paths_have_entered_it():
+    model = tiny_fhmm(6)
+    T = 5
+    e = np.random.default_rng(7).uniform(size=9)
+    paths, w = enumerate_paths(model, T, end_weights(model, e))
+    w = w / w.sum()
+    states = median_path(model, T, e)
+    for m in range(2):
+        for t in range(T):
+            entered = [sum(wi for p, wi in zip(paths, w) if p[t, m] >= i) for i in range(3)]
+            median = max(i for i in range(3) if entered[i] >= 0.5)
+            assert states[t, m] == median
+    assert np.all(np.diff(states, axis=0) >= 0)        # a left-to-right path
+    X = median_generate(model, T, e)
+    np.testing.assert_allclose(X, emit_means(model, states))

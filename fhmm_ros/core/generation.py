@@ -1,5 +1,5 @@
 """
-Motion generation from a trained model: greedy (paper Fig. 6), sampled, or Viterbi-replayed.
+Motion generation from a trained model: greedy (paper Fig. 6), timed, sampled, or replayed.
 
 Greedy generation, per chain m: start in argmax_i pi_m(i); stay d_i = round(1 / (1 - a_ii))
 frames (half rounds up, at least 1); move to argmax_{j != i} a_ij; stop at the chain's
@@ -13,6 +13,22 @@ A chain with no terminal state (ergodic) stops when greedy would re-enter a stat
 already visited, i.e. after one pass of its deterministic cycle. Without n_frames the output
 is capped at max_frames (a near-absorbing a_ii = 1 - 1e-9 asks for 1e9 frames); with n_frames
 it has exactly n_frames frames: cut short, or held in the final states.
+
+Timed generation (expected_generate, fixed_length_viterbi) runs the joint chain, whose
+transition matrix is kron(A_1, ..., A_M) in the C order of state_means(), for exactly T frames
+(the class's typical duration) with no observations, from the start distribution to a
+weighting of the end states (end_weights: the joint states where the training takes end, or
+the last states, or none). Both chains must arrive by frame T, so they stay in step.
+expected_generate: forward-backward without observations, gamma_t(s) proportional to
+(pi' A^(t-1))(s) * (A^(T-t) e)(s), and the output E[y_t] = sum_s gamma_t(s) mu(s).
+fixed_length_viterbi: the most likely joint path of T frames ending with weight e(s_T).
+median_path: per chain and frame, the median state of that chain's marginal of gamma_t
+(states are ordered on a left-to-right chain, and conditioned on the end its marginal moves
+forward, so the medians form a path): each state is entered when the chain has entered it
+with probability one half. It keeps the full means of single states (the expected output
+averages poses of different phases, which flattens a kick into a sway) and the timing of
+the conditioned chains; shaping smooths its steps.
+Probabilities are scaled at every step (forward-backward) or kept as logs (Viterbi).
 """
 from fhmm_ros.core.base import check_random_state
 import numpy as np
@@ -135,3 +151,139 @@ def viterbi_generate(model, X, return_states=False):
     states = np.asarray(model.predict(X), dtype=int).reshape(len(X), -1)
     Y = emit_means(model, states)
     return (Y, states) if return_states else Y
+
+
+# -- timed generation on the joint chain -------------------------------------------------------
+def joint_transmat(transmats):
+    """Return kron(A_1, ..., A_M): the joint transition matrix in the C order of state_means."""
+    A = np.ones((1, 1))
+    for B in transmats:
+        A = np.kron(A, np.asarray(B, dtype=float))
+    return A
+
+
+def joint_startprob(startprobs):
+    """Return the joint start distribution prod_m pi_m in C order."""
+    p = np.ones(1)
+    for pi in startprobs:
+        p = np.multiply.outer(p, np.asarray(pi, dtype=float)).reshape(-1)
+    return p
+
+
+def end_weights(model, end=None):
+    """
+    Return the (K,) weight of each joint state at the last frame.
+
+    end: None (no constraint: all ones), 'last' (every chain in its last state), or a (K,)
+    array of non-negative weights (e.g. where the training takes end, see core.durations).
+    """
+    startprobs, _ = model.chain_parameters()
+    sizes = [len(p) for p in startprobs]
+    K = int(np.prod(sizes))
+    if end is None:
+        return np.ones(K)
+    if isinstance(end, str):
+        if end != 'last':
+            raise ValueError(f"end must be None, 'last' or a ({K},) array, got {end!r}")
+        e = np.zeros(K)
+        e[np.ravel_multi_index([n - 1 for n in sizes], sizes)] = 1.0
+        return e
+    e = np.asarray(end, dtype=float).reshape(-1)
+    if e.shape != (K,) or not np.all(np.isfinite(e)) or np.any(e < 0) or not e.sum() > 0:
+        raise ValueError(f'end weights must be a non-negative ({K},) array with a positive '
+                         f'sum, got shape {np.shape(end)}')
+    return e / e.sum()
+
+
+def _check_frames(n_frames):
+    n = int(n_frames)
+    if n < 1:
+        raise ValueError(f'n_frames must be >= 1, got {n_frames}')
+    return n
+
+
+def timed_posteriors(model, n_frames, end=None):
+    """
+    Joint-state marginals (T, K) of T frames without observations, conditioned on the end.
+
+    Raises ValueError when no path of T frames reaches a state of positive end weight.
+    """
+    T = _check_frames(n_frames)
+    startprobs, transmats = model.chain_parameters()
+    A, pi, e = joint_transmat(transmats), joint_startprob(startprobs), end_weights(model, end)
+    alpha = np.empty((T, len(pi)))
+    alpha[0] = pi
+    for t in range(1, T):   # prior predictive pi' A^t, a distribution at every t
+        alpha[t] = alpha[t - 1] @ A
+    beta = np.empty_like(alpha)
+    beta[-1] = e
+    for t in range(T - 2, -1, -1):   # beta_t = A beta_{t+1}, rescaled (only ratios matter)
+        b = A @ beta[t + 1]
+        peak = b.max()
+        if not peak > 0:
+            raise ValueError(f'no path of {T} frames reaches the end states')
+        beta[t] = b / peak
+    gamma = alpha * beta
+    z = gamma.sum(axis=1, keepdims=True)
+    if not np.all(z > 0):
+        raise ValueError(f'no path of {T} frames reaches the end states')
+    return gamma / z
+
+
+def expected_generate(model, n_frames, end=None, return_posteriors=False):
+    """Return E[y_t] (T, D) of T frames ending in the end states (module docstring)."""
+    gamma = timed_posteriors(model, n_frames, end)
+    X = gamma @ model.state_means()
+    return (X, gamma) if return_posteriors else X
+
+
+def fixed_length_viterbi(model, n_frames, end=None):
+    """Return the most likely joint state path (T, M) of T frames, weighted by end at frame T."""
+    T = _check_frames(n_frames)
+    startprobs, transmats = model.chain_parameters()
+    sizes = [len(p) for p in startprobs]
+    with np.errstate(divide='ignore'):
+        log_A = np.log(joint_transmat(transmats))
+        delta = np.log(joint_startprob(startprobs))
+        log_e = np.log(end_weights(model, end))
+    back = np.empty((T, len(delta)), dtype=int)
+    for t in range(1, T):   # delta_t(j) = max_i delta_{t-1}(i) + log a_ij
+        scores = delta[:, None] + log_A
+        back[t] = np.argmax(scores, axis=0)
+        delta = scores[back[t], np.arange(len(delta))]
+    final = delta + log_e
+    if not np.isfinite(final.max()):
+        raise ValueError(f'no path of {T} frames reaches the end states')
+    path = np.empty(T, dtype=int)
+    path[-1] = int(np.argmax(final))
+    for t in range(T - 1, 0, -1):
+        path[t - 1] = back[t, path[t]]
+    return np.stack(np.unravel_index(path, sizes), axis=1)
+
+
+def viterbi_length_generate(model, n_frames, end=None, return_states=False):
+    """Means along fixed_length_viterbi: T frames, piecewise constant, chains in step."""
+    states = fixed_length_viterbi(model, n_frames, end)
+    X = emit_means(model, states)
+    return (X, states) if return_states else X
+
+
+def median_path(model, n_frames, end=None):
+    """Return the (T, M) path of each chain's posterior-median state (module docstring)."""
+    gamma = timed_posteriors(model, n_frames, end)
+    startprobs, _ = model.chain_parameters()
+    sizes = [len(p) for p in startprobs]
+    joint = gamma.reshape((len(gamma),) + tuple(sizes))
+    states = np.empty((len(gamma), len(sizes)), dtype=int)
+    for m in range(len(sizes)):
+        others = tuple(k + 1 for k in range(len(sizes)) if k != m)
+        cdf = np.cumsum(joint.sum(axis=others), axis=1)
+        states[:, m] = np.argmax(cdf >= 0.5 - 1e-12, axis=1)
+    return states
+
+
+def median_generate(model, n_frames, end=None, return_states=False):
+    """Means along median_path: T frames, piecewise constant, chains in step."""
+    states = median_path(model, n_frames, end)
+    X = emit_means(model, states)
+    return (X, states) if return_states else X

@@ -1,27 +1,36 @@
 """
-The generator's arrays without ROS: a model's greedy motion made safe for a robot.
+The generator's arrays without ROS: a model's motion made safe for a robot.
 
-Greedy generation (paper Fig. 6) gives a piecewise-constant joint trajectory at the model
-rate; a zero-phase Butterworth low-pass smooths its steps, positions are clamped into the
-robot's joint limits, a slew-rate limit keeps every joint below max_velocity (so no step
-is a jump, even where greedy generation emits an outlying frame), and velocities are central
-finite differences of the final positions, zero at both ends (start and end at rest).
+A generation method of core.generation gives a path at the model rate: 'expected' (the
+default: the expected output of T frames ending where the training takes end, T their mean
+length), 'viterbi' (the most likely joint path of T frames to those ends) or 'greedy'
+(paper Fig. 6, its own length). core.shaping turns the path into positions within the joint
+limits, at rest over the first and last step, with bounded velocity, acceleration and jerk
+(by finite differences), and velocities and accelerations consistent with them. The lead-in
+from the robot's current pose is a separate minimum-jerk move (lead_in_from).
 """
 from dataclasses import dataclass
 
-from fhmm_ros.core.filtering import lowpass
-from fhmm_ros.core.generation import greedy_generate
+from fhmm_ros.core import durations
+from fhmm_ros.core.generation import (expected_generate, greedy_generate, median_generate,
+                                      viterbi_length_generate)
+from fhmm_ros.core.shaping import lead_in, shape
 import numpy as np
+
+METHODS = ('median', 'expected', 'viterbi', 'greedy')
+DEFAULT_METHOD = 'expected'
+LIMITS = {'max_velocity': 6.0, 'max_acceleration': 30.0, 'max_jerk': 600.0}
 
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Joint positions and velocities (T, J) at times (T,) seconds from the first point."""
+    """Joint positions, velocities (T, J) at times (T,) s from the first point; accelerations."""
 
     joint_names: tuple
     positions: np.ndarray
     velocities: np.ndarray
     times: np.ndarray
+    accelerations: np.ndarray = None
 
     @property
     def duration(self):
@@ -35,26 +44,62 @@ def limits_for(robot, joint_names):
     return robot.lower[index], robot.upper[index]
 
 
-def slew_limit(X, max_step):
-    """Follow X (T, J) moving each joint by at most max_step per frame (starts at X[0])."""
-    out = np.array(X, dtype=float)
-    for t in range(1, len(out)):
-        out[t] = out[t - 1] + np.clip(out[t] - out[t - 1], -max_step, max_step)
-    return out
+def timing(model, provenance=None):
+    """Return (frames, end weights or None) a timed method uses for a model (core.durations)."""
+    return (durations.typical_frames(model, provenance),
+            durations.stored_end_weights(model, provenance))
 
 
-def generate(model, rate_hz, joint_names, lower, upper, cutoff_hz=2.0, order=4,
-             max_velocity=None):
-    """Return the model's greedy motion, low-passed, clamped, speed-limited, with velocities."""
-    X = greedy_generate(model)
-    if cutoff_hz and cutoff_hz > 0:
-        X = lowpass(X, rate_hz, cutoff_hz, order)
-    X = np.clip(X, lower, upper)
-    if max_velocity:     # a convex step towards a point within limits stays within limits
-        X = slew_limit(X, float(max_velocity) / float(rate_hz))
-    if len(X) > 1:
-        V = np.gradient(X, 1.0 / rate_hz, axis=0)
-        V[0] = V[-1] = 0.0
-    else:
-        V = np.zeros_like(X)
-    return Trajectory(tuple(joint_names), X, V, np.arange(len(X)) / float(rate_hz))
+def path(model, method=DEFAULT_METHOD, provenance=None):
+    """Generate a model's unshaped motion (T, D) by one of METHODS."""
+    if method == 'greedy':
+        return greedy_generate(model)
+    if method not in METHODS:
+        raise ValueError(f'method must be one of {", ".join(METHODS)}, got {method!r}')
+    frames, end = timing(model, provenance)
+    if method == 'viterbi':
+        return viterbi_length_generate(model, frames, end)
+    if method == 'median':
+        return median_generate(model, frames, end)
+    return expected_generate(model, frames, end)
+
+
+def generate(model, rate_hz, joint_names, lower, upper, cutoff_hz=None, order=4,
+             max_velocity=None, method=DEFAULT_METHOD, provenance=None, max_acceleration=None,
+             max_jerk=None):
+    """
+    Return a model's motion as a Trajectory that a joint controller accepts.
+
+    provenance: the library model's provenance (its stored durations and end states); None
+    falls back to the model's expected duration and no end constraint. Limits left None take
+    LIMITS; cutoff_hz low-passes the path first (None or 0: no filter).
+    """
+    X = path(model, method, provenance)
+    s = shape(X, rate_hz, lower, upper,
+              max_velocity=float(max_velocity or LIMITS['max_velocity']),
+              max_acceleration=float(max_acceleration or LIMITS['max_acceleration']),
+              max_jerk=float(max_jerk or LIMITS['max_jerk']), cutoff_hz=cutoff_hz, order=order)
+    return Trajectory(tuple(joint_names), s.positions, s.velocities, s.times, s.accelerations)
+
+
+def lead_in_from(current, trajectory, rate_hz, min_duration, max_velocity=None,
+                 max_acceleration=None, max_jerk=None):
+    """
+    Return the trajectory preceded by a move from the current pose (J,), timed from zero.
+
+    The move is minimum-jerk, at rest at both ends, as short as the limits allow but at least
+    min_duration; its first point (the current pose, t = 0) is left out.
+    """
+    move = lead_in(current, trajectory.positions[0], rate_hz, min_duration,
+                   max_velocity=float(max_velocity or LIMITS['max_velocity']),
+                   max_acceleration=float(max_acceleration or LIMITS['max_acceleration']),
+                   max_jerk=float(max_jerk or LIMITS['max_jerk']))
+    start = move.duration
+    acc = trajectory.accelerations
+    if acc is None:
+        acc = np.zeros_like(trajectory.positions)
+    return Trajectory(trajectory.joint_names,
+                      np.vstack([move.positions[1:-1], trajectory.positions]),
+                      np.vstack([move.velocities[1:-1], trajectory.velocities]),
+                      np.concatenate([move.times[1:-1], start + trajectory.times]),
+                      np.vstack([move.accelerations[1:-1], acc]))
