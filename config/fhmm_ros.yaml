@@ -21,9 +21,13 @@ generator:
   ros__parameters:
     models_dir: ''
     robot: ''                 # '' = ROBOTIS OP3 joint limits shipped inside the package
-    cutoff_hz: 2.0            # zero-phase Butterworth low-pass of the generated positions
+    method: median            # median | expected | viterbi | greedy (paper Fig. 6)
+    cutoff_hz: 0.0            # optional low-pass of the generated path before shaping
     filter_order: 4
-    max_velocity: 6.0         # rad/s; slew-rate limit so that no step is a jump
-    lead_in_s: 1.0            # time_from_start of the first point
+    max_velocity: 6.0         # rad/s; points stay below 90 % of it
+    max_acceleration: 30.0    # rad/s^2, by finite differences of the points
+    max_jerk: 600.0           # rad/s^3, by finite differences of the points
+    lead_in_s: 1.0            # first point's time, or the shortest move from joint_states
+    joint_states_timeout_s: 0.5   # plan the lead-in from joint_states this recent (0: never)
     imitate: false            # perform motions newly recognised on recognizer/label
     diagnostics_period_s: 1.0

@@ -72,6 +72,7 @@ def test_typical_frames_prefers_stored_statistics_and_falls_back_to_the_model():
     assert typical_frames(model, {'durations': duration_stats([40, 50], 30.0)}) == 45
     assert typical_frames(model, {}) == 5           # 2 + 2 + the absorbing frame
     assert typical_frames(model, {'durations': {'mean_frames': 'x'}}) == 5
+    assert typical_frames(model, {'frames': 100, 'takes': ['a', 'b', 'c', 'd']}) == 25
     assert stored_stats({'durations': {'mean_frames': float('nan')}}) is None
 
 

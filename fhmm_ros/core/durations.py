@@ -1,17 +1,18 @@
 """
-How long a motion lasts and where it ends: statistics of the training takes, stored in a library.
+How long a motion lasts and where it ends: training-take statistics stored in a library.
 
-A library model may carry the statistics of its training takes (provenance 'durations':
-mean, std, min, max, in frames and seconds, written by duration_stats); a generator asks for
-typical_frames(), which uses them and falls back to expected_frames() of the model for a
-library written before they were stored. expected_frames() is the number of frames a chain
-takes, on average, to go from its start distribution to its absorbing state (the mean first
-passage time, I - Q solved on the transient states), the longest over the chains; a chain
-without an absorbing state contributes the sum of its expected stays 1 / (1 - a_ii).
+A library model may carry the statistics of its training takes (provenance 'durations': mean,
+std, min, max, in frames and seconds, written by duration_stats); a generator asks for
+typical_frames(), which uses them, else the mean take length from the provenance's 'frames' and
+'takes' (every library the trainer wrote has them), else expected_frames() of the model.
+expected_frames() is the number of frames a chain takes, on average, to go from its start
+distribution to its absorbing state (the mean first passage time, I - Q solved on the transient
+states), the longest over the chains; a chain without an absorbing state contributes the sum of
+its expected stays 1 / (1 - a_ii).
 
 A left-to-right chain need not end in its last state: a take ends wherever the motion does
-(HDM05's squat takes end in states (14, 11) or (9, 11), rarely (14, 14)). end_states() is
-the mean posterior of the joint state at the last frame of the training takes; stored as
+(HDM05's squat takes end in states (14, 11) or (9, 11), rarely (14, 14)). end_states() is the
+mean posterior of the joint state at the last frame of the training takes; stored as
 'end_states' (a list of [s_1, ..., s_M, weight]), it is the end a timed generator aims for.
 generation_stats() returns both entries, to be added to a model's provenance by the trainer.
 """
@@ -73,10 +74,22 @@ def stored_stats(provenance):
     return stats if np.isfinite(mean) and mean >= 1 else None
 
 
+def provenance_mean_frames(provenance):
+    """Return frames / number of takes of a trainer's provenance, or None."""
+    provenance = provenance or {}
+    try:
+        mean = float(provenance['frames']) / len(provenance['takes'])
+    except (KeyError, TypeError, ValueError, ZeroDivisionError):
+        return None
+    return mean if np.isfinite(mean) and mean >= 1 else None
+
+
 def typical_frames(model, provenance=None, max_frames=10000):
-    """Frames to generate: the training takes' mean length if stored, else expected_frames."""
+    """Frames to generate: the stored mean take length, else the provenance's, else the model's."""
     stats = stored_stats(provenance)
-    frames = float(stats['mean_frames']) if stats else expected_frames(model)
+    frames = float(stats['mean_frames']) if stats else provenance_mean_frames(provenance)
+    if frames is None:
+        frames = expected_frames(model)
     if not np.isfinite(frames):
         frames = max_frames
     return int(min(max(round(frames), 2), max_frames))

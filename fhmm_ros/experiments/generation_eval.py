@@ -8,7 +8,13 @@ is scored on the third performer's takes, which no choice here ever looks at:
 - duration ratio: generated duration / mean duration of the held-out takes of the class;
 - DTW RMS (rad): mean over the held-out takes of dtw_rms(generated, take);
 - spread (rad): mean DTW RMS between the training takes of *different* performers of the
-  class (training fold only), i.e. how far one person's motion is from another's.
+  class (training fold only), i.e. how far one person's motion is from another's;
+- range ratio: the generated motion's range (max - min) summed over the joints / the same
+  sum for the held-out takes (mean range per joint): DTW RMS rewards an average pose, this
+  shows a motion flattened by averaging (1: as much movement as a person);
+- reference 'people': the mean DTW RMS between the held-out takes and the training takes
+  of the class, over the spread: how far the training performers themselves are from the
+  held-out one (a reference only, computed after the fact; nothing is chosen by it).
 
 The fold libraries are trained once and cached in a folder (they carry the training-take
 duration statistics in their provenance, as a library written by the trainer does).
@@ -79,20 +85,28 @@ def old_default(model, rate, lower, upper, cutoff_hz=2.0, max_velocity=6.0):
     return X
 
 
-# name: (method, use the stored durations and end states)
-VARIANTS = {'greedy (before)': None, 'greedy': ('greedy', True),
-            'viterbi': ('viterbi', True), 'expected': ('expected', True),
-            'median': ('median', True), 'median, no stats': ('median', False)}
+# name: (method, provenance: 'new' with the stored statistics, 'old' without them, as
+# in a library trained before they were stored; shaped for the controller or not)
+VARIANTS = {'greedy (before)': None, 'greedy': ('greedy', 'new', True),
+            'viterbi': ('viterbi', 'new', True), 'expected': ('expected', 'new', True),
+            'median': ('median', 'new', True), 'median, old library': ('median', 'old', True),
+            'median, unshaped': ('median', 'new', False)}
+NEW_KEYS = ('durations', 'end_states')
 
 
 def generated(m, variant, lower, upper, limits):
     """Return the generated positions (T, J) of a library model under one of VARIANTS."""
-    from fhmm_ros.nodes.trajectory import generate
+    from fhmm_ros.nodes.trajectory import generate, path
     if VARIANTS[variant] is None:
         return old_default(m.model, m.rate_hz, lower, upper)
-    method, stats = VARIANTS[variant]
+    method, which, shaped = VARIANTS[variant]
+    provenance = dict(m.provenance)
+    if which == 'old':
+        provenance = {k: v for k, v in provenance.items() if k not in NEW_KEYS}
+    if not shaped:
+        return path(m.model, method, provenance)
     return generate(m.model, m.rate_hz, m.joint_names, lower, upper, method=method,
-                    provenance=m.provenance if stats else None, **limits).positions
+                    provenance=provenance, **limits).positions
 
 
 # -- metrics ----------------------------------------------------------------------------------
@@ -134,12 +148,17 @@ def evaluate_fold(lib, test, train_part, lower, upper, limits, variants=tuple(VA
         takes = test[m.label]
         row = {'spread': spread(train_part[m.label]),
                'human_s': float(np.mean([len(mo) for _, mo in takes])) / m.rate_hz,
-               'held_out_takes': len(takes)}
+               'held_out_takes': len(takes),
+               'people': float(np.mean([dtw_rms(a.positions, b.positions) for _, a in takes
+                                        for _, b in train_part[m.label]]))}
+        row['people_ratio'] = row['people'] / row['spread']
         for v in variants:
             Q = generated(m, v, lower, upper, limits)
             metrics = {'duration_s': len(Q) / m.rate_hz,
                        'dtw_rms': float(np.mean([dtw_rms(Q, mo.positions) for _, mo in takes]))}
             metrics['duration_ratio'] = metrics['duration_s'] / row['human_s']
+            human_range = np.mean([np.ptp(mo.positions, axis=0) for _, mo in takes], axis=0)
+            metrics['range_ratio'] = float(np.ptp(Q, axis=0).sum() / human_range.sum())
             metrics['rms_ratio'] = metrics['dtw_rms'] / row['spread']
             metrics.update(controller_checks(Q, m.rate_hz, limits['max_velocity']))
             row[v] = metrics
@@ -201,37 +220,50 @@ def markdown(results):
             cells.append(f'{np.mean(r):.2f} ({worst:.2f})')
         lines.append(f'| {lab} | {human:.2f} | ' + ' | '.join(cells) + ' |')
     lines += ['', 'DTW RMS to the held-out takes / spread between performers (mean over the 3 '
-              'folds; worst fold); spread in rad:', '',
-              '| class | spread | ' + ' | '.join(variants) + ' |',
-              '|---|---:|' + '---:|' * len(variants)]
+              'folds; worst fold); spread in rad; people: the training takes themselves:', '',
+              '| class | spread | people | ' + ' | '.join(variants) + ' |',
+              '|---|---:|---:|' + '---:|' * len(variants)]
     for lab in labels:
         sp = np.mean([results['folds'][f][lab]['spread'] for f in results['folds']])
-        cells = []
+        people = [results['folds'][f][lab]['people_ratio'] for f in results['folds']]
+        cells = [f'{np.mean(people):.2f} ({max(people):.2f})']
         for v in variants:
             r = per_class(results, v, 'rms_ratio')[lab]
             cells.append(f'{np.mean(r):.2f} ({max(r):.2f})')
         lines.append(f'| {lab} | {sp:.3f} | ' + ' | '.join(cells) + ' |')
+    people = [row['people_ratio'] for fold in results['folds'].values() for row in fold.values()]
+    lines += ['', f'people (training takes vs held-out takes): RMS <= spread in '
+              f'{sum(r <= 1.0 for r in people)} of {len(people)} cells, median ratio '
+              f'{np.median(people):.2f}.']
+    lines += ['', 'Per fold (held-out performer), median over the classes of RMS / spread:', '',
+              '| held out | people | ' + ' | '.join(variants) + ' |',
+              '|---|---:|' + '---:|' * len(variants)]
+    for f, fold in results['folds'].items():
+        cells = [np.median([row['people_ratio'] for row in fold.values()])]
+        cells += [np.median([row[v]['rms_ratio'] for row in fold.values()]) for v in variants]
+        lines.append(f'| {f} | ' + ' | '.join(f'{c:.2f}' for c in cells) + ' |')
     lines += ['', 'Targets met, (fold, class) cells out of 33; medians over the cells:', '',
               '| variant | duration ±15 % | RMS ≤ spread | v-limit run ≤ 3 | peak acc ≤ '
               f'{results["limits"]["max_acceleration"]:g} | at rest at ends | median duration '
-              'ratio | median RMS / spread | max peak acc | max peak jerk |',
-              '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
+              'ratio | median RMS / spread | median range ratio | max peak acc | max peak '
+              'jerk |', '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
     for v in variants:
         t = targets(results, v)
         cells = [row[v] for fold in results['folds'].values() for row in fold.values()]
         med_d = np.median([c['duration_ratio'] for c in cells])
         med_r = np.median([c['rms_ratio'] for c in cells])
+        med_range = np.median([c['range_ratio'] for c in cells])
         acc = max(c['peak_acceleration'] for c in cells)
         jerk = max(c['peak_jerk'] for c in cells)
         lines.append(f'| {v} | {t["duration_within_15pc"]} | {t["rms_within_spread"]} | '
                      f'{t["velocity_limit_run_le_3"]} | {t["acceleration_within_limit"]} | '
-                     f'{t["at_rest_at_ends"]} | {med_d:.2f} | {med_r:.2f} | {acc:.0f} | '
-                     f'{jerk:.0f} |')
+                     f'{t["at_rest_at_ends"]} | {med_d:.2f} | {med_r:.2f} | {med_range:.2f} | '
+                     f'{acc:.0f} | {jerk:.0f} |')
     return '\n'.join(lines) + '\n'
 
 
-def figure(data_root, cache, label, joints, path, held_out='dg', variants=('greedy (before)',
-                                                                           'expected')):
+def figure(data_root, cache, label, joints, path, held_out='dg',
+           variants=('greedy (before)', 'expected', 'median')):
     """Plot a few joints of the generated motion over the held-out takes of one fold."""
     import matplotlib
     matplotlib.use('Agg')
@@ -247,7 +279,7 @@ def figure(data_root, cache, label, joints, path, held_out='dg', variants=('gree
     fig, axes = plt.subplots(len(joints), 1, figsize=(7, 2.1 * len(joints)), sharex=True)
     styles = {'greedy (before)': ('tab:red', '--'), 'greedy': ('tab:red', '-'),
               'viterbi': ('tab:green', '-'), 'expected': ('tab:blue', '-'),
-              'median': ('tab:purple', '-'), 'median, no stats': ('tab:purple', ':')}
+              'median': ('tab:purple', '-'), 'median, unshaped': ('tab:purple', ':')}
     for ax, joint in zip(np.atleast_1d(axes), joints):
         j = list(m.joint_names).index(joint)
         for k, (_, mo) in enumerate(test[label]):

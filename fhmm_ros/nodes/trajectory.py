@@ -1,13 +1,16 @@
 """
 The generator's arrays without ROS: a model's motion made safe for a robot.
 
-A generation method of core.generation gives a path at the model rate: 'expected' (the
-default: the expected output of T frames ending where the training takes end, T their mean
-length), 'viterbi' (the most likely joint path of T frames to those ends) or 'greedy'
-(paper Fig. 6, its own length). core.shaping turns the path into positions within the joint
-limits, at rest over the first and last step, with bounded velocity, acceleration and jerk
-(by finite differences), and velocities and accelerations consistent with them. The lead-in
-from the robot's current pose is a separate minimum-jerk move (lead_in_from).
+A generation method of core.generation gives a path at the model rate: 'median' (the default: T
+frames, T the training takes' mean length, each chain in its posterior-median state given that
+the motion ends where the training takes end), 'expected' (the expected output under the same
+conditioning; it averages phases and flattens the motion), 'viterbi' (the most likely joint
+path of T frames to those ends) or 'greedy' (paper Fig. 6, its own length). The default was
+chosen by the leave-one-performer-out comparison in docs/results.md
+(fhmm_ros.tools.evaluate_generation). core.shaping turns the path into positions within the
+joint limits, at rest over the first and last step, with bounded velocity, acceleration and
+jerk (by finite differences), and velocities and accelerations consistent with them. The lead-
+in from the robot's current pose is a separate minimum-jerk move (lead_in_from).
 """
 from dataclasses import dataclass
 
@@ -18,7 +21,7 @@ from fhmm_ros.core.shaping import lead_in, shape
 import numpy as np
 
 METHODS = ('median', 'expected', 'viterbi', 'greedy')
-DEFAULT_METHOD = 'expected'
+DEFAULT_METHOD = 'median'
 LIMITS = {'max_velocity': 6.0, 'max_acceleration': 30.0, 'max_jerk': 600.0}
 
 
