@@ -69,7 +69,8 @@ def test_the_admm_solution_matches_a_general_constrained_solver():
     X = np.cumsum(rng.normal(0, 0.3, (10, 1)), axis=0)
     limits = np.array([5.0, 40.0, 900.0])
     lo, hi = np.array([-0.4]), np.array([0.6])
-    Q, excess = closest_within_limits(X, RATE, lo, hi, limits, n_iter=20000, tol=1e-9)
+    Q, excess = closest_within_limits(X, RATE, lo, hi, limits, rho=1.0, n_iter=20000,
+                                      tol=1e-9, dual_tol=1e-9)
     dt = 1 / RATE
 
     def diffs(q, k):

@@ -18,8 +18,9 @@ above what a 30 rad/s^2 controller accepts; time-stretching alone would double o
 every duration, so the shaping smooths instead: a move too large for its time is made
 smaller, not slower (holding a pose is always feasible, so the programme always has a
 solution). ADMM ends slightly outside its constraints, so it aims at SAFETY times each limit
-and the result is checked by finite differences; should that check ever fail (ADMM not
-converged), the path is stretched by 10 % and solved again (Shaped.time_scale says by how
+and the result is checked by finite differences; should that check fail, ADMM is run to a
+tolerance ten times tighter (down to 1e-5), and only then is the path stretched by 10 % and
+solved again (Shaped.time_scale says by how
 much; it stayed 1.0 for every model we tried).
 """
 from dataclasses import dataclass
@@ -96,14 +97,18 @@ def _constraints(n, rate, lower, upper, limits):
     return sparse.vstack(blocks).tocsc(), np.vstack(lo), np.vstack(hi)
 
 
-def closest_within_limits(X, rate_hz, lower, upper, limits, rho=1.0, n_iter=2000, tol=1e-4):
+def closest_within_limits(X, rate_hz, lower, upper, limits, rho=0.1, n_iter=5000, tol=3e-3,
+                          dual_tol=None):
     """
     Positions Q (n, J) near X (least squares) whose differences keep within the limits.
 
     Solves min 1/2 ||Q - X||^2 s.t. lower <= Q <= upper, |D1 Q| <= v dt, |D2 Q| <= a dt^2,
     |D3 Q| <= j dt^3, D1 Q = 0 on the first and last step, by ADMM (scaled form; the rows are
     scaled to unit bounds, one sparse factorisation of I + rho M'M serves every joint and
-    iteration). Returns (Q, largest constraint violation in units of its bound).
+    iteration). It stops when every scaled constraint holds within tol (and, with dual_tol,
+    when the iterates have settled, i.e. at the optimum): a generator needs feasibility, and
+    the early stop leaves Q within about 0.02 rad of the optimum on the default library.
+    Returns (Q, largest constraint violation in units of its bound).
     """
     n = len(X)
     M, lo, hi = _constraints(n, float(rate_hz), lower, upper, limits)
@@ -120,7 +125,7 @@ def closest_within_limits(X, rate_hz, lower, upper, limits, rho=1.0, n_iter=2000
         w += MQ - z
         primal = np.abs(MQ - z).max()
         dual = rho * np.abs(z - z_old).max()
-        if primal < tol and dual < tol:
+        if primal < tol and (dual_tol is None or dual < dual_tol):
             break
     MQ = M @ Q
     excess = np.maximum(MQ - hi, lo - MQ) / scale
@@ -145,10 +150,10 @@ def shape(X, rate_hz, lower, upper, max_velocity=6.0, max_acceleration=30.0, max
     if len(X) < 4 or np.ptp(X, axis=0).max() == 0.0:   # too short to move at rest, or still
         Q = np.repeat(X.mean(axis=0, keepdims=True), max(len(X), 4), axis=0)
         return Shaped(Q, np.zeros_like(Q), np.zeros_like(Q), np.arange(len(Q)) / rate)
-    n = len(X)
+    n, tol = len(X), 3e-3
     for _ in range(MAX_ROUNDS):
         path = X if n == len(X) else resample(X, n)
-        Q, _ = closest_within_limits(path, rate, lower, upper, SAFETY * limits)
+        Q, _ = closest_within_limits(path, rate, lower, upper, SAFETY * limits, tol=tol)
         Q = np.clip(Q, lower, upper)
         Q[0], Q[-1] = Q[1], Q[-2]                 # exactly at rest over the end steps
         fv, fa, fj = finite_differences(Q, rate)
@@ -157,7 +162,10 @@ def shape(X, rate_hz, lower, upper, max_velocity=6.0, max_acceleration=30.0, max
                           max(np.abs(fa).max(), np.abs(A).max()), np.abs(fj).max()])
         if np.all(peaks <= limits):
             return Shaped(Q, V, A, np.arange(n) / rate, time_scale=(n - 1) / (len(X) - 1))
-        n = int(np.ceil((n - 1) * TIME_STEP)) + 1     # infeasible in time: take longer
+        if tol > 1e-5:        # ADMM stopped too early: solve more tightly first
+            tol /= 10.0
+            continue
+        n = int(np.ceil((n - 1) * TIME_STEP)) + 1     # still outside: take longer
     raise ValueError(f'could not meet the limits within {MAX_ROUNDS} rounds (peaks {peaks})')
 
 
