@@ -78,3 +78,24 @@ def test_every_method_gives_a_trajectory_within_the_limits(method):
     _, A, _ = finite_differences(tr.positions, RATE)
     assert np.abs(A).max() <= LIMITS['max_acceleration'] + 1e-9
     np.testing.assert_array_equal(tr.positions[0], tr.positions[1])
+
+
+def test_a_library_with_stored_statistics_sets_the_duration_and_the_end(tmp_path):
+    from fhmm_ros import library
+    from fhmm_ros.core.durations import generation_stats, stored_end_weights
+    from fhmm_ros.core.generation import median_path
+    m = LIB['squat1Reps']
+    takes = [m.model.sample(n, random_state=n)[0] for n in (40, 44, 51)]
+    provenance = dict(m.provenance, **generation_stats(m.model, takes, RATE))
+    saved = library.save_library(tmp_path / 'lib', [library.MotionModel(
+        label=m.label, model=m.model, joint_names=m.joint_names, rate_hz=RATE,
+        provenance=provenance)])
+    loaded = library.load_library(saved.path)[m.label]
+    assert loaded.provenance['durations']['mean_frames'] == pytest.approx(45.0)
+    tr = generate(loaded.model, RATE, LIB.joint_names, LOWER, UPPER,
+                  provenance=loaded.provenance)
+    assert len(tr.positions) == 45
+    end = stored_end_weights(loaded.model, loaded.provenance)
+    last = median_path(loaded.model, 45, end)[-1]
+    sizes = [len(p) for p in loaded.model.chain_parameters()[0]]
+    assert end[np.ravel_multi_index(tuple(last), sizes)] > 0   # the motion ends where takes do
