@@ -99,3 +99,10 @@ def test_a_library_with_stored_statistics_sets_the_duration_and_the_end(tmp_path
     last = median_path(loaded.model, 45, end)[-1]
     sizes = [len(p) for p in loaded.model.chain_parameters()[0]]
     assert end[np.ravel_multi_index(tuple(last), sizes)] > 0   # the motion ends where takes do
+
+
+def test_stored_ends_no_path_of_the_duration_reaches_fall_back_to_no_end():
+    m = LIB['squat1Reps']
+    provenance = {'durations': {'mean_frames': 3.0}, 'end_states': [[14, 14, 1.0]]}
+    tr = generate(m.model, RATE, LIB.joint_names, LOWER, UPPER, provenance=provenance)
+    assert len(tr.positions) == 4       # 3 frames, the shortest trajectory at rest

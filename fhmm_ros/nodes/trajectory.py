@@ -60,11 +60,12 @@ def path(model, method=DEFAULT_METHOD, provenance=None):
     if method not in METHODS:
         raise ValueError(f'method must be one of {", ".join(METHODS)}, got {method!r}')
     frames, end = timing(model, provenance)
-    if method == 'viterbi':
-        return viterbi_length_generate(model, frames, end)
-    if method == 'median':
-        return median_generate(model, frames, end)
-    return expected_generate(model, frames, end)
+    timed = {'viterbi': viterbi_length_generate, 'median': median_generate,
+             'expected': expected_generate}[method]
+    try:
+        return timed(model, frames, end)
+    except ValueError:     # no path of that length reaches the stored ends: drop the end
+        return timed(model, frames, None)
 
 
 def generate(model, rate_hz, joint_names, lower, upper, cutoff_hz=None, order=4,
