@@ -1,6 +1,7 @@
 """
-Start-up cost of the generator: the 11 default motions, before (greedy, low-pass, clamp, slew)
-and now (each method, then the shaping QP), timed in this process.
+Start-up cost of the generator: the 11 default motions, before and now, in this process.
+
+Before: greedy, low-pass, clamp, slew limit. Now: each method's path, then the shaping QP.
 
 Usage: python bench/generation_cost.py [--repeat 3]
 Prints seconds for all 11 motions (best of --repeat) and the ratio to the old pipeline.
