@@ -47,6 +47,7 @@ setup(
             'evaluate_hybrid = fhmm_ros.tools.evaluate_hybrid:main',
             'render = fhmm_ros.tools.render:main',
             'retarget_check = fhmm_ros.tools.retarget_check:main',
+            'evaluate_generation = fhmm_ros.tools.evaluate_generation:main',
         ],
     },
 )

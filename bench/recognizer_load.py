@@ -47,7 +47,7 @@ def motion_loop(rate_hz):
     """Return (joint names, (T, 20) positions at rate_hz): the library's motions, looped."""
     from fhmm_ros.library import load_library
     from fhmm_ros.mocap import load_robot
-    from fhmm_ros.nodes.trajectory import generate, limits_for
+    from fhmm_ros.core.trajectory import generate, limits_for
     lib = load_library()
     lower, upper = limits_for(load_robot(), lib.joint_names)
     X = np.concatenate([generate(m.model, lib.rate_hz, lib.joint_names, lower, upper).positions

@@ -16,10 +16,10 @@ import sys
 import threading
 import time
 
+from fhmm_ros.core.trajectory import limits_for
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_motion, load_robot
 from fhmm_ros.mocap.bag import joint_state_bytes, label_bytes, typestore
-from fhmm_ros.nodes.trajectory import limits_for
 from fhmm_ros.tools import train
 import numpy as np
 import pytest

@@ -13,10 +13,10 @@ import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticStatus
+from fhmm_ros.core.trajectory import generate, limits_for
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot
 from fhmm_ros.nodes import recognizer as recognizer_module
-from fhmm_ros.nodes.trajectory import generate, limits_for
 from hypothesis import event, given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest

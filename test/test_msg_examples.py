@@ -2,9 +2,9 @@
 import importlib
 import pathlib
 
+from fhmm_ros.core.trajectory import limits_for
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot
-from fhmm_ros.nodes.trajectory import limits_for
 import numpy as np
 import pytest
 import rclpy

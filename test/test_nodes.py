@@ -4,9 +4,9 @@ import subprocess
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray
+from fhmm_ros.core.trajectory import generate, limits_for
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot
-from fhmm_ros.nodes.trajectory import generate, limits_for
 import numpy as np
 import pytest
 import rclpy

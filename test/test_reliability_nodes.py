@@ -12,11 +12,11 @@ import sys
 import zipfile
 
 from diagnostic_msgs.msg import DiagnosticArray
+from fhmm_ros.core.trajectory import generate, limits_for
 from fhmm_ros.library import load_library, save_library, sha256_of
 from fhmm_ros.mocap import load_robot
 from fhmm_ros.nodes import recognizer as recognizer_module
 from fhmm_ros.nodes.generator import Generator
-from fhmm_ros.nodes.trajectory import generate, limits_for
 import numpy as np
 import pytest
 import rclpy

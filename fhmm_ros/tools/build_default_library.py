@@ -11,16 +11,14 @@ byte-identical files, whatever --jobs or --scheduler. The models derive from HDM
 its CC BY-SA 3.0 attribution.
 """
 import argparse
-import importlib.resources
 import os
 import pathlib
 import sys
 import time
 
 from fhmm_ros.tools._args import add_runner_arguments, runner_of
-from fhmm_ros.training.build import train_library
+from fhmm_ros.training.build import default_settings, train_with_settings
 from fhmm_ros.training.data import dataset_motions, take_name
-import yaml
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / 'models' / 'default'
 ATTRIBUTION = """# Attribution and licence of the default models
@@ -40,13 +38,6 @@ Changes made: joint angles retargeted from the HDM05 skeletons to the OP3 joint 
 resampled from 120 Hz to 30 Hz, and summarised as factorial hidden Markov model parameters
 (python -m fhmm_ros.tools.build_default_library).
 """
-
-
-def settings():
-    """Read the default library's settings from fhmm_ros/data/default_library.yaml."""
-    text = (importlib.resources.files('fhmm_ros') / 'data' / 'default_library.yaml').read_text(
-        encoding='utf-8')
-    return yaml.safe_load(text)
 
 
 def description(s):
@@ -86,19 +77,14 @@ def main(argv=None):
         print('build_default_library: error: HDM05 not found; pass --data or set FHMM_HDM05',
               file=sys.stderr)
         return 1
-    s = settings()
+    s = default_settings()
     start = time.perf_counter()
     try:
         data = {k: [(take_name(m), m) for m in v]
                 for k, v in dataset_motions(data_root, s['rate_hz']).items()}
         with runner_of(args) as runner:
-            lib = train_library(
-                data, args.out, kind=s['model'], chains=s['chains'], states=s['states'],
-                topology=s['topology'], iterations=s['iterations'], tol=s['tol'],
-                seed=s['seed'], jobs=runner, exemplars=s['exemplars'],
-                data_name=s['data_name'], licence=s['licence'], attribution=ATTRIBUTION,
-                progress=not args.quiet, description=description(s),
-                short_takes=s['short_takes'], min_covar=s.get('min_covar'))
+            lib = train_with_settings(data, args.out, s, jobs=runner, progress=not args.quiet,
+                                      attribution=ATTRIBUTION, description=description(s))
     except (ValueError, OSError, RuntimeError) as exc:
         print(f'build_default_library: error: {exc}', file=sys.stderr)
         return 1

@@ -24,7 +24,7 @@ GAP_S = 1.0
 def stream_motions(lib, labels, noise, seed):
     """Return [(label, (T, J) positions)] generated from the library, with sensor noise."""
     from fhmm_ros.mocap import load_robot
-    from fhmm_ros.nodes.trajectory import generate, limits_for
+    from fhmm_ros.core.trajectory import generate, limits_for
     lower, upper = limits_for(load_robot(), lib.joint_names)
     rng = np.random.default_rng(seed)
     out = []
@@ -170,7 +170,7 @@ def main(argv=None):
     import rclpy
     from fhmm_ros.library import load_library
     from fhmm_ros.mocap import load_robot
-    from fhmm_ros.nodes.trajectory import limits_for
+    from fhmm_ros.core.trajectory import limits_for
     try:
         lib = load_library(args.models)
         labels = args.labels or lib.labels

@@ -7,8 +7,10 @@ jobs.Runner, e.g. on a Dask cluster), writes the library with save_library and r
 loaded back. Each model's provenance names its takes, iterations, seed and final
 log-likelihood.
 """
+import importlib.resources
 import pathlib
 
+from fhmm_ros.core.durations import generation_stats
 from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.training import hybrid
 from fhmm_ros.training.data import group_function, prepare, sequences_of, TrainingError
@@ -17,6 +19,7 @@ from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse
 from fhmm_ros.training.jobs import runner_of, Task
 from fhmm_ros.training.selection import select_orders
 import numpy as np
+import yaml
 
 
 def provenance_of(items, history, iterations, tol, seed, exemplars='all', data_name=None,
@@ -39,6 +42,32 @@ def provenance_of(items, history, iterations, tol, seed, exemplars='all', data_n
     if skipped:
         provenance['skipped_short_takes'] = list(skipped)
     return provenance
+
+
+def with_generation_stats(provenance, model, items, rate):
+    """Add the training takes' durations and end states, which timed generation needs."""
+    sequences = [np.asarray(m.positions, dtype=float) for _, m in items]
+    provenance.update(generation_stats(model, sequences, rate))
+    return provenance
+
+
+def default_settings():
+    """Return the default library's settings, read from fhmm_ros/data/default_library.yaml."""
+    text = (importlib.resources.files('fhmm_ros') / 'data' / 'default_library.yaml').read_text(
+        encoding='utf-8')
+    return yaml.safe_load(text)
+
+
+def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=None,
+                        description=None):
+    """Train a library with a settings dict shaped like default_settings() (train_library)."""
+    s = settings
+    return train_library(
+        data, out, kind=s['model'], chains=s['chains'], states=s['states'],
+        topology=s['topology'], iterations=s['iterations'], tol=s['tol'], seed=s['seed'],
+        jobs=jobs, exemplars=s['exemplars'], data_name=s['data_name'], licence=s['licence'],
+        attribution=attribution, progress=progress, description=description,
+        short_takes=s['short_takes'], min_covar=s.get('min_covar'))
 
 
 def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to-right',
@@ -76,7 +105,9 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
             provenance['fit_errors'] = result['errors']
         if min_covar is not None:
             provenance['min_covar'] = float(min_covar)
-        models.append(MotionModel(label=label, model=model_of(spec, result['arrays']),
+        model = model_of(spec, result['arrays'])
+        with_generation_stats(provenance, model, items, rate)
+        models.append(MotionModel(label=label, model=model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
                                   provenance=provenance, licence=licence))
     return save_library(out, models, attribution=attribution, description=description)
@@ -107,6 +138,7 @@ def select_library(data, out, candidates, criterion='bic', iterations=100, tol=N
         provenance['selection'] = sel.record
         if min_covar is not None:
             provenance['min_covar'] = float(min_covar)
+        with_generation_stats(provenance, sel.model, items, rate)
         models.append(MotionModel(label=label, model=sel.model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
                                   provenance=provenance, licence=licence))
@@ -167,6 +199,7 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
             if min_covar is not None:
                 provenance['min_covar'] = float(min_covar)
             model = h.fhmms[label] if family == 'fhmm' else h.hmms[label]
+            with_generation_stats(provenance, model, takes, rate)
             into.append(MotionModel(label=label, model=model, joint_names=names,
                                     rate_hz=rate, provenance=provenance, licence=licence))
     save_library(pathlib.Path(out) / hybrid.SPACE, space, attribution=attribution,

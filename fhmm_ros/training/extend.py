@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import sys
 
 from fhmm_ros.core.distance import model_distance
+from fhmm_ros.core.durations import generation_stats
 from fhmm_ros.library import add_models, load_library, MotionModel
 from fhmm_ros.training.build import provenance_of
 from fhmm_ros.training.data import check_takes, TrainingError
@@ -197,6 +198,7 @@ def add_to_library(path, items, label, iterations=100, tol=None, seed=0, distanc
         provenance['min_covar'] = float(add.min_covar)
     if add.provenance:
         provenance['hybrid'] = add.provenance
+    provenance.update(generation_stats(add.model, sequences, lib.rate_hz))
     if add.space_model is not None:
         history = add.space_model.monitor_.history
         space_provenance = dict(provenance)
