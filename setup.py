@@ -39,6 +39,7 @@ setup(
             'classify = fhmm_ros.tools.classify:main',
             'recognizer = fhmm_ros.nodes.recognizer:main',
             'generator = fhmm_ros.nodes.generator:main',
+            'sim = fhmm_ros.nodes.sim:main',
             'ros_demo = fhmm_ros.tools.ros_demo:main',
             'mocap2bag = fhmm_ros.tools.mocap2bag:main',
             'replay = fhmm_ros.tools.replay:main',

@@ -1,10 +1,12 @@
-"""What both nodes share: declared parameters, QoS profiles, counters and a clean main()."""
+"""What the nodes share: declared parameters, QoS profiles, counters and a clean main()."""
+import signal
 import sys
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos_overriding_options import QoSOverridingOptions
 
 # Outputs: reliable, volatile, keep last 10 (what rviz/rqt/rosbag2 subscribers match).
 RELIABLE_10 = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
@@ -49,6 +51,12 @@ def declare_qos(params, prefix, what, reliability, depth):
                    read_only=True, choices=tuple(RELIABILITY))
     params.declare(f'{prefix}.depth', depth, f'QoS keep-last depth of the {what}',
                    read_only=True, low=1, high=100_000)
+
+
+# Pass **OVERRIDABLE to create_publisher/create_subscription: the node then declares the
+# standard read-only parameters qos_overrides.<topic>.<publisher|subscription>.<history|depth|
+# reliability>, whose defaults are the profile given in the code.
+OVERRIDABLE = {'qos_overriding_options': QoSOverridingOptions.with_default_policies()}
 
 
 def qos_profile(params, prefix):
@@ -97,22 +105,48 @@ def text(value):
     return f'{value:.6g}' if isinstance(value, float) else str(value)
 
 
+def _ignore_stop_signals():
+    """
+    Ignore further SIGINT/SIGTERM while the node stops.
+
+    Under ros2 launch both the terminal's and launch's SIGINT reach the node; the second
+    one must not interrupt destroy_node() with a KeyboardInterrupt traceback.
+    """
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        try:
+            signal.signal(sig, signal.SIG_IGN)
+        except (ValueError, OSError):    # not the main thread: nothing to do
+            pass
+
+
+def _close(node):
+    """Destroy the node and shut rclpy down, with stop signals ignored."""
+    _ignore_stop_signals()
+    if node is not None:
+        node.destroy_node()
+    rclpy.try_shutdown()
+
+
 def run(node_class, args=None):
-    """rclpy.init, spin a node until Ctrl-C/SIGTERM, shut down without a traceback."""
-    rclpy.init(args=args)
+    """rclpy.init, spin a node until Ctrl-C/SIGTERM, shut down cleanly (exit 0, no trace)."""
     node = None
     status = 0
     try:
-        node = node_class()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, OSError) as exc:   # a bad library or parameter: refuse to start
-        print(f'{node_class.__name__.lower()}: error: {exc}', file=sys.stderr)
-        status = 1
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            rclpy.init(args=args)
+            node = node_class()
+            rclpy.spin(node)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        except (ValueError, OSError) as exc:   # a bad library or parameter: refuse to start
+            print(f'{node_class.__name__.lower()}: error: {exc}', file=sys.stderr)
+            status = 1
+        finally:
+            _close(node)
+    except KeyboardInterrupt:    # a second Ctrl-C that landed before the signals were ignored
+        try:
+            _close(node)
+        except Exception:        # already half destroyed: nothing left worth reporting
+            pass
     if status:
         sys.exit(status)

@@ -85,12 +85,14 @@ class Generator(Node):
         self._busy_until = 0.0
         self._previous_label = None
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.pub = self.create_publisher(JointTrajectory, 'joint_trajectory', common.RELIABLE_10)
+        self.pub = self.create_publisher(JointTrajectory, 'joint_trajectory', common.RELIABLE_10,
+                                         **common.OVERRIDABLE)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
-                                              common.RELIABLE_10)
-        self.create_subscription(String, '~/command', self._on_command, common.RELIABLE_10)
+                                              common.RELIABLE_10, **common.OVERRIDABLE)
+        self.create_subscription(String, '~/command', self._on_command, common.RELIABLE_10,
+                                 **common.OVERRIDABLE)
         self.create_subscription(String, 'recognizer/label', self._on_recognized,
-                                 common.RELIABLE_10)
+                                 common.RELIABLE_10, **common.OVERRIDABLE)
         self.create_timer(p.get('diagnostics_period_s'), self._publish_diagnostics)
         self.get_logger().info(f'{len(self.trajectories)} motions ready: '
                                f'{", ".join(self.library.labels)}')

@@ -77,12 +77,13 @@ class Recognizer(Node):
         self._stamp_lag = collections.deque(maxlen=10_000)
 
         self.sub = self.create_subscription(JointState, 'joint_states', self._on_joint_state,
-                                            common.qos_profile(p, 'qos'))
-        self.pub_label = self.create_publisher(String, '~/label', common.RELIABLE_10)
+                                            common.qos_profile(p, 'qos'), **common.OVERRIDABLE)
+        self.pub_label = self.create_publisher(String, '~/label', common.RELIABLE_10,
+                                               **common.OVERRIDABLE)
         self.pub_scores = self.create_publisher(JointState, '~/log_likelihoods',
-                                                common.RELIABLE_10)
+                                                common.RELIABLE_10, **common.OVERRIDABLE)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
-                                              common.RELIABLE_10)
+                                              common.RELIABLE_10, **common.OVERRIDABLE)
         self.srv_reset = self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_timer(min(0.1, p.get('gap_s') / 2), self._check_silence)
         self.create_timer(p.get('diagnostics_period_s'), self._publish_diagnostics)
