@@ -57,6 +57,7 @@ def test_velocity_feedforward_reduces_the_lag():
                     plan).rms
     forward = execute(RobotSim(ROBOT.joint_names, fixed_base=True, velocity_feedforward=True,
                                self_collision=False), plan).rms
+    print(f'squat1Reps tracking RMS: {plain:.3f} rad without feed-forward, {forward:.3f} with')
     assert forward < 0.8 * plain, (plain, forward)
 
 
