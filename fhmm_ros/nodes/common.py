@@ -124,23 +124,31 @@ def _close(node):
     _ignore_stop_signals()
     if node is not None:
         node.destroy_node()
-    rclpy.try_shutdown()
+    rclpy.try_shutdown()      # restores the handlers rclpy replaced: ignore them again
+    _ignore_stop_signals()
 
 
 def run(node_class, args=None):
     """rclpy.init, spin a node until Ctrl-C/SIGTERM, shut down cleanly (exit 0, no trace)."""
     node = None
     status = 0
+    spinning = False
     try:
         try:
             rclpy.init(args=args)
             node = node_class()
+            spinning = True
             rclpy.spin(node)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
-        except (ValueError, OSError) as exc:   # a bad library or parameter: refuse to start
-            print(f'{node_class.__name__.lower()}: error: {exc}', file=sys.stderr)
-            status = 1
+        except Exception as exc:
+            if spinning and not rclpy.ok():
+                pass        # SIGTERM shut the context down in the middle of a spin: stopping
+            elif isinstance(exc, (ValueError, OSError)):   # a bad library or parameter
+                print(f'{node_class.__name__.lower()}: error: {exc}', file=sys.stderr)
+                status = 1
+            else:
+                raise
         finally:
             _close(node)
     except KeyboardInterrupt:    # a second Ctrl-C that landed before the signals were ignored
