@@ -41,6 +41,7 @@ setup(
             'generator = fhmm_ros.nodes.generator:main',
             'sim = fhmm_ros.nodes.sim:main',
             'ros_demo = fhmm_ros.tools.ros_demo:main',
+            'imitation_demo = fhmm_ros.tools.imitation_demo:main',
             'mocap2bag = fhmm_ros.tools.mocap2bag:main',
             'replay = fhmm_ros.tools.replay:main',
             'evaluate = fhmm_ros.tools.evaluate:main',

@@ -182,3 +182,14 @@ def test_parameters_are_declared_with_descriptions(sim):
         assert node.describe_parameter(name).description, name
     assert node.has_parameter('qos_overrides./joint_states.publisher.reliability')
     assert node.has_parameter('qos_overrides./joint_trajectory.subscription.depth')
+
+
+@pytest.mark.parametrize('sim', [{'real_time_factor': 4.0}], indirect=True)
+def test_real_time_factor_scales_simulated_time(sim):
+    import time
+    node, probe = sim
+    assert probe.wait_for(lambda: node.sim.time > 0.1)
+    wall0, sim0 = time.monotonic(), node.sim.time
+    assert probe.wait_for(lambda: node.sim.time >= sim0 + 4.0)
+    wall = time.monotonic() - wall0
+    assert 0.9 < wall < 3.0, wall      # 4 simulated seconds in about 1 s, not free-running
