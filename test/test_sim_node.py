@@ -193,3 +193,21 @@ def test_real_time_factor_scales_simulated_time(sim):
     assert probe.wait_for(lambda: node.sim.time >= sim0 + 4.0)
     wall = time.monotonic() - wall0
     assert 0.9 < wall < 3.0, wall      # 4 simulated seconds in about 1 s, not free-running
+
+
+def test_reset_puts_the_robot_back_at_rest(sim):
+    from std_srvs.srv import Trigger
+    node, probe = sim
+    goal = target_pose()
+    assert probe.wait_for(lambda: probe.states)
+    probe.send(trajectory(NAMES, [goal], [0.5]))
+    assert probe.wait_for(lambda: np.abs(positions(probe.states[-1]) - goal).max() < 0.05)
+    client = probe.node.create_client(Trigger, 'sim/reset')
+    assert probe.wait_for(client.service_is_ready)
+    future = client.call_async(Trigger.Request())
+    assert probe.wait_for(future.done)
+    assert future.result().success
+    count = len(probe.states)
+    assert probe.wait_for(lambda: len(probe.states) > count + 20)
+    np.testing.assert_allclose(positions(probe.states[-1]), 0.0, atol=0.03)
+    assert node.resets == 1

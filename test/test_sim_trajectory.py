@@ -1,5 +1,6 @@
 """The trajectory sampler (joint_trajectory_controller contract) against hand computations."""
-from fhmm_ros.sim.trajectory import Refused, TrajectorySampler, validate
+from fhmm_ros.sim.trajectory import REASONS, Refused, TrajectorySampler, validate
+from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
 
@@ -130,6 +131,7 @@ def test_a_trajectory_that_ended_before_now_is_refused():
     (JOINTS, [-1.0], [[0, 0]], None, 'bad_times'),
     (JOINTS, [1.0], [[0, 2.5]], None, 'beyond_limits'),
     (JOINTS, [1e6], [[0, 0]], None, 'too_large'),
+    (JOINTS, [1.0], [[0, 0]], [[1e3, 0]], 'beyond_limits'),
 ])
 def test_bad_trajectories_are_refused_with_their_reason(names, times, positions, velocities,
                                                         reason):
@@ -142,3 +144,27 @@ def test_too_many_points_are_refused():
     with pytest.raises(Refused) as err:
         validate(JOINTS, np.arange(1, 12), [[0, 0]] * 11, JOINTS, LOWER, UPPER, max_points=10)
     assert err.value.reason == 'too_large'
+
+
+finite = st.floats(-3.0, 3.0)
+anything = st.one_of(finite, st.just(float('nan')), st.just(float('inf')), st.floats(-1e308, 1e308))
+
+
+@settings(max_examples=300, deadline=None)
+@given(names=st.one_of(st.just(['a', 'b']), st.just(['b', 'a']),
+                      st.lists(st.sampled_from(['a', 'b', 'c', '']), max_size=4)),
+       times=st.lists(anything, max_size=5),
+       rows=st.lists(st.lists(anything, max_size=4), max_size=5),
+       vel=st.one_of(st.none(), st.lists(st.lists(anything, max_size=4), max_size=5)))
+def test_any_input_is_a_plan_or_a_refusal(names, times, rows, vel):
+    try:
+        p = validate(names, times, rows, JOINTS, LOWER, UPPER, velocities=vel)
+    except Refused as exc:
+        assert exc.reason in REASONS
+        return
+    s = TrajectorySampler([0.0, 0.0])
+    s.submit(p, now=0.0)
+    for t in (0.0, float(p.times[-1]) / 2, float(p.times[-1]) + 1.0):
+        q, v = s.sample(t)
+        assert np.isfinite(q).all() and np.isfinite(v).all()
+        assert (q >= LOWER - 1e-6).all() and (q <= UPPER + 1e-6).all() or vel is not None

@@ -140,19 +140,14 @@ class Sim(Node):
                                     throttle_duration_sec=5.0)
 
     def _on_reset(self, request, response):
-        now = self.sim.time
-        self.sim = RobotSim(self.robot.joint_names,
-                            model_xml=self.params.get('model_xml') or None,
-                            fixed_base=self.params.get('fixed_base'),
-                            kp_scale=self.params.get('kp_scale'),
-                            velocity_feedforward=self.params.get('velocity_feedforward'),
-                            self_collision=self.params.get('self_collision'))
-        self.sim.data.time = self._sim0 = now      # the time line goes on
-        self._wall0 = time.monotonic()
-        self.sampler.hold_here(self.start_pose)
-        self._fallen = False
-        self.resets += 1
-        response.success, response.message = True, 'robot back in its start pose'
+        try:
+            self.sim.reset()
+            self.sampler.hold_here(self.start_pose)
+            self._fallen = False
+            self.resets += 1
+            response.success, response.message = True, 'robot back in its start pose'
+        except Exception as exc:
+            response.success, response.message = False, f'{type(exc).__name__}: {exc}'
         return response
 
     # -- stepping -------------------------------------------------------------------------

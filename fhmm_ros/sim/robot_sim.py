@@ -92,6 +92,13 @@ class RobotSim:
         """Advance the physics by n steps."""
         _mujoco().mj_step(self.model, self.data, nstep=int(n))
 
+    def reset(self):
+        """Put the robot back in the model's initial state at rest; the clock goes on."""
+        mujoco, now = _mujoco(), self.data.time
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.time = now
+        mujoco.mj_forward(self.model, self.data)
+
     def set_positions(self, positions):
         """Put the joints at positions at rest (and the servos' targets there)."""
         self.data.qpos[self.qpos_index] = positions

@@ -45,12 +45,13 @@ class Plan:
 
 def validate(joint_names, times, positions, robot_joints, lower, upper, velocities=None,
              accelerations=None, start=0.0, max_points=100_000, max_duration=3600.0,
-             tolerance=1e-6):
+             tolerance=1e-6, max_speed=100.0, max_acceleration=1e4):
     """
     Return a Plan of a trajectory in the order of robot_joints, or raise Refused.
 
     joint_names and the per-point lists follow the message; velocities/accelerations are
-    per-point lists that are all empty (not given) or all of one value per joint.
+    per-point lists that are all empty (not given) or all of one value per joint. Beyond
+    the joint limits, absurd speeds (max_speed) and accelerations are refused too.
     """
     names = [str(n) for n in joint_names]
     n_points = len(times)
@@ -83,6 +84,10 @@ def validate(joint_names, times, positions, robot_joints, lower, upper, velociti
     if outside.any():
         joints = sorted({robot_joints[j] for j in np.nonzero(outside)[1]})
         raise Refused('beyond_limits', f'positions outside the joint limits of {joints}')
+    if (v is not None and np.abs(v).max() > max_speed) or \
+            (a is not None and np.abs(a).max() > max_acceleration):
+        raise Refused('beyond_limits', f'a velocity above {max_speed:g} rad/s or an '
+                      f'acceleration above {max_acceleration:g} rad/s^2')
     if v is not None:
         v = v[:, order]
         a = a[:, order] if a is not None else None
