@@ -147,12 +147,13 @@ def test_too_many_points_are_refused():
 
 
 finite = st.floats(-3.0, 3.0)
-anything = st.one_of(finite, st.just(float('nan')), st.just(float('inf')), st.floats(-1e308, 1e308))
+anything = st.one_of(finite, st.just(float('nan')), st.just(float('inf')),
+                     st.floats(-1e308, 1e308))
 
 
 @settings(max_examples=300, deadline=None)
 @given(names=st.one_of(st.just(['a', 'b']), st.just(['b', 'a']),
-                      st.lists(st.sampled_from(['a', 'b', 'c', '']), max_size=4)),
+                       st.lists(st.sampled_from(['a', 'b', 'c', '']), max_size=4)),
        times=st.lists(anything, max_size=5),
        rows=st.lists(st.lists(anything, max_size=4), max_size=5),
        vel=st.one_of(st.none(), st.lists(st.lists(anything, max_size=4), max_size=5)))
