@@ -52,3 +52,18 @@ def test_sim_joint_states_obey_the_override(ros):
     assert node.pub_states.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
     assert node.has_parameter('qos_overrides./sim/base_pose.publisher.depth')
     node.destroy_node()
+
+
+def test_an_override_on_one_node_does_not_leak_to_the_next(ros):
+    # rclpy applies overrides to the profile object it is given: nodes must not share one.
+    from fhmm_ros.nodes.generator import Generator
+    from fhmm_ros.nodes.recognizer import Recognizer
+    first = make(Generator, **{'qos_overrides./joint_trajectory.publisher.depth': 3,
+                               'qos_overrides./joint_trajectory.publisher.reliability':
+                               'best_effort'})
+    second = make(Recognizer)
+    assert first.pub.qos_profile.depth == 3
+    assert second.pub_label.qos_profile.depth == 10
+    assert second.pub_label.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+    first.destroy_node()
+    second.destroy_node()

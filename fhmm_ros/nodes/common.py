@@ -8,11 +8,26 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
-# Outputs: reliable, volatile, keep last 10 (what rviz/rqt/rosbag2 subscribers match).
-RELIABLE_10 = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
 RELIABILITY = {'reliable': ReliabilityPolicy.RELIABLE,
                'best_effort': ReliabilityPolicy.BEST_EFFORT}
+
+
+def reliable_10():
+    """Return the outputs' profile: reliable, volatile, keep last 10 (rviz, rqt match it)."""
+    return QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+
+
+def __getattr__(name):
+    """
+    Give common.RELIABLE_10 as a new profile at each use.
+
+    rclpy applies qos_overrides.* parameters by changing the profile it is given in place:
+    one shared constant would carry one topic's override to every later topic in the process.
+    """
+    if name == 'RELIABLE_10':
+        return reliable_10()
+    raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
 
 
 class Parameters:
