@@ -58,7 +58,7 @@ def execute(sim, plan, settle_s=0.5):
 
 
 def class_table(library, robot, lead_in_s=1.0, kp_scale=1.0, velocity_feedforward=True,
-                generate_kwargs=None):
+                generate_kwargs=None, labels=None):
     """
     Return one row per class: tracking RMS and recognition of the simulated motion.
 
@@ -73,6 +73,8 @@ def class_table(library, robot, lead_in_s=1.0, kp_scale=1.0, velocity_feedforwar
     columns = library.columns(robot.joint_names)
     rows = []
     for m in library:
+        if labels is not None and m.label not in labels:
+            continue
         trajectory = generate(m.model, library.rate_hz, library.joint_names, lower, upper,
                               **kwargs)
         plan = plan_of(trajectory, robot, lead_in_s)

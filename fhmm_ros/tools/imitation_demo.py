@@ -3,7 +3,8 @@ The robot in the loop: a human take -> recognizer -> generator -> simulated OP3 
 
     python -m fhmm_ros.tools.imitation_demo [--hdm05 DIR] [--labels squat1Reps ...]
         [--performer dg] [--free] [--speed 1]
-    python -m fhmm_ros.tools.imitation_demo --table     # the per-class table (no ROS)
+    python -m fhmm_ros.tools.imitation_demo --table [--kp-scale 1] [--max-velocity 6]
+                                                        # the per-class table (no ROS)
 
 For each label, one HDM05 take (the first of --performer) is written to a temporary bag with
 mocap2bag and played with replay on /joint_states. The nodes run as separate processes in
@@ -282,6 +283,10 @@ def parser():
                    'factor (default 1: real time)')
     p.add_argument('--table', action='store_true', help='print the per-class table of the '
                    'generated motions run on the sim (no ROS) and exit')
+    p.add_argument('--kp-scale', type=float, default=1.0, help='--table: servo stiffness '
+                   'multiplier (default 1)')
+    p.add_argument('--max-velocity', type=float, default=6.0, help="--table: the generator's "
+                   "speed limit in rad/s (default 6, the node's default)")
     return p
 
 
@@ -307,7 +312,9 @@ def main(argv=None):
     if args.table:
         from fhmm_ros.mocap import load_robot
         from fhmm_ros.sim.rollout import class_table, format_table
-        print(format_table(class_table(lib, load_robot())))
+        print(format_table(class_table(lib, load_robot(), kp_scale=args.kp_scale,
+                                       generate_kwargs={'max_velocity': args.max_velocity},
+                                       labels=labels)))
         return 0
     rows, codes, drops = run(find_hdm05(args.hdm05), labels, performer=args.performer,
                              free=args.free, speed=args.speed)
