@@ -2,7 +2,7 @@
 Closed-loop imitation: human stream -> recognizer -> generator -> simulated OP3 -> recognizer.
 
     ros2 launch fhmm_ros imitation.launch.py [human_joint_states:=/joint_states]
-        [fixed_base:=true] [real_time_factor:=1.0]
+        [human_mode:=segment] [fixed_base:=true] [real_time_factor:=1.0]
 
 Then play a human recording, e.g. `ros2 bag play BAG` (or `ros2 run fhmm_ros replay BAG`) of
 a bag written by `ros2 run fhmm_ros mocap2bag`. Topics: the human stream is read on
@@ -33,12 +33,17 @@ def generate_launch_description():
                               description='YAML parameters of the sim'),
         DeclareLaunchArgument('human_joint_states', default_value='/joint_states',
                               description='the human (recorded) joint-state stream'),
+        DeclareLaunchArgument('human_mode', default_value='segment',
+                              description='human recognizer mode: segment (a label when the '
+                                          'stream pauses or on /human/recognizer/reset) or '
+                                          'window (a running label)'),
         DeclareLaunchArgument('fixed_base', default_value='true',
                               description='hang the robot (true) or let it stand (false)'),
         DeclareLaunchArgument('real_time_factor', default_value='1.0',
                               description='simulated seconds per wall-clock second'),
         Node(package='fhmm_ros', executable='recognizer', name='recognizer',
-             namespace='human', parameters=[params, {'mode': 'segment'}], output='screen',
+             namespace='human', output='screen',
+             parameters=[params, {'mode': LaunchConfiguration('human_mode')}],
              remappings=[('joint_states', LaunchConfiguration('human_joint_states'))]),
         Node(package='fhmm_ros', executable='generator', name='generator', namespace='robot',
              parameters=[params, {'imitate': True}], output='screen',
