@@ -12,9 +12,8 @@ import time
 
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot
-from fhmm_ros.nodes.trajectory import generate, limits_for
 from fhmm_ros.sim.robot_sim import RobotSim
-from fhmm_ros.sim.rollout import execute, plan_of
+from fhmm_ros.sim.rollout import execute, generated, plan_of
 
 
 def main(argv=None):
@@ -23,9 +22,7 @@ def main(argv=None):
                                                         'throwBasketball'])
     args = parser.parse_args(argv)
     lib, robot = load_library(), load_robot()
-    lower, upper = limits_for(robot, lib.joint_names)
-    plans = [plan_of(generate(lib[label].model, lib.rate_hz, lib.joint_names, lower, upper,
-                              max_velocity=6.0), robot) for label in args.labels]
+    plans = [plan_of(generated(lib, robot, label), robot) for label in args.labels]
     print(f'{"setting":<34} {"simulated s":>12} {"wall s":>8} {"x real time":>12}')
     for name, fixed in (('fixed base, controller + physics', True),
                         ('free-standing, controller + physics', False)):

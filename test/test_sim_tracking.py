@@ -1,7 +1,7 @@
 """The simulated OP3 (no ROS) tracks what the generator commands, and its model is as shipped."""
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot
-from fhmm_ros.nodes.trajectory import generate, limits_for
+from fhmm_ros.sim import rollout
 from fhmm_ros.sim.robot_sim import RobotSim
 from fhmm_ros.sim.rollout import execute, plan_of
 import numpy as np
@@ -10,13 +10,11 @@ import pytest
 mujoco = pytest.importorskip('mujoco')
 LIB = load_library()
 ROBOT = load_robot()
-LOWER, UPPER = limits_for(ROBOT, LIB.joint_names)
 
 
 def generated(label):
     """Return the trajectory the generator node publishes for label (its default settings)."""
-    return generate(LIB[label].model, LIB.rate_hz, LIB.joint_names, LOWER, UPPER,
-                    cutoff_hz=2.0, order=4, max_velocity=6.0)
+    return rollout.generated(LIB, ROBOT, label)
 
 
 def test_fixed_base_has_no_free_joint_and_hangs_clear_of_the_floor():

@@ -30,11 +30,29 @@ class Rollout:
         return float(np.sqrt(np.mean((self.measured - self.commanded) ** 2)))
 
 
+GENERATOR_DEFAULTS = {'cutoff_hz': 2.0, 'order': 4, 'max_velocity': 6.0}
+
+
+def generated(library, robot, label, **settings):
+    """
+    Return the trajectory the generator node computes for label (its defaults, or settings).
+
+    The one place that mirrors the generator node's pipeline (nodes/trajectory.py): the
+    tests, bench/sim_speed.py and the per-class table all take their motions from here.
+    """
+    from fhmm_ros.nodes.trajectory import generate, limits_for
+    lower, upper = limits_for(robot, library.joint_names)
+    return generate(library[label].model, library.rate_hz, library.joint_names, lower, upper,
+                    **{**GENERATOR_DEFAULTS, **settings})
+
+
 def plan_of(trajectory, robot, lead_in_s=1.0, start=0.0):
-    """Return the validated Plan of a nodes.trajectory.Trajectory sent with a lead-in."""
+    """Return the validated Plan of a generator Trajectory sent with a lead-in."""
+    acc = getattr(trajectory, 'accelerations', None)
     return validate(trajectory.joint_names, trajectory.times + lead_in_s, trajectory.positions,
                     robot.joint_names, robot.lower, robot.upper,
-                    velocities=trajectory.velocities, start=start)
+                    velocities=trajectory.velocities,
+                    accelerations=acc, start=start)
 
 
 def execute(sim, plan, settle_s=0.5):
@@ -66,17 +84,12 @@ def class_table(library, robot, lead_in_s=1.0, kp_scale=1.0, velocity_feedforwar
     robot without and with self-collision, and on a free-standing one; the simulated joints
     at the model rate are classified by the library, like a recognizer would over the motion.
     """
-    from fhmm_ros.nodes.trajectory import generate, limits_for
-    lower, upper = limits_for(robot, library.joint_names)
-    kwargs = {'cutoff_hz': 2.0, 'order': 4, 'max_velocity': 6.0}
-    kwargs.update(generate_kwargs or {})
     columns = library.columns(robot.joint_names)
     rows = []
     for m in library:
         if labels is not None and m.label not in labels:
             continue
-        trajectory = generate(m.model, library.rate_hz, library.joint_names, lower, upper,
-                              **kwargs)
+        trajectory = generated(library, robot, m.label, **(generate_kwargs or {}))
         plan = plan_of(trajectory, robot, lead_in_s)
         row = {'label': m.label, 'seconds': trajectory.duration,
                'commanded_as': library.classify(trajectory.positions)[0]}
