@@ -36,7 +36,6 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 REASONS = ('unknown_label', 'empty', 'too_long', 'internal_error')
 # the robot's pose for lead-ins: only the newest message matters, from any publisher
-JOINT_STATES_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
 MAX_LABEL_CHARS = 256
 
 
@@ -118,12 +117,14 @@ class Generator(Node):
         self._busy_until = 0.0
         self._previous_label = None
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.pub = self.create_publisher(JointTrajectory, 'joint_trajectory', common.RELIABLE_10)
+        self.pub = self.create_publisher(JointTrajectory, 'joint_trajectory', common.RELIABLE_10,
+                                         **common.OVERRIDABLE)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
-                                              common.RELIABLE_10)
-        self.create_subscription(String, '~/command', self._on_command, common.RELIABLE_10)
+                                              common.RELIABLE_10, **common.OVERRIDABLE)
+        self.create_subscription(String, '~/command', self._on_command, common.RELIABLE_10,
+                                 **common.OVERRIDABLE)
         self.create_subscription(String, 'recognizer/label', self._on_recognized,
-                                 common.RELIABLE_10)
+                                 common.RELIABLE_10, **common.OVERRIDABLE)
         self._subscribe_joint_states()
         self.create_timer(p.get('diagnostics_period_s'), self._publish_diagnostics)
         self.get_logger().info(f'{len(self.trajectories)} motions ready: '
@@ -132,8 +133,9 @@ class Generator(Node):
     def _subscribe_joint_states(self):
         """Listen to joint_states (best effort, latest only) to plan lead-ins from them."""
         if self.joint_states_timeout_s > 0:
-            self.create_subscription(JointState, 'joint_states', self._on_joint_states,
-                                     JOINT_STATES_QOS)
+            latest = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
+            self.create_subscription(JointState, 'joint_states', self._on_joint_states, latest,
+                                     **common.OVERRIDABLE)
 
     def _on_joint_states(self, msg):
         """Keep the latest complete, finite pose of the library's joints."""
