@@ -175,7 +175,7 @@ def imitate_take(pipe, bag, truth, speed=1.0, free=False):
     n_labels, n_traj = len(pipe.human_labels), len(pipe.trajectories)
     falls0 = int(pipe.diagnostic('/robot/sim', 'falls') or 0)
     replay = pipe.start('replay', [sys.executable, '-m', 'fhmm_ros.tools.replay', str(bag),
-                                    '--wait-subscribers', '1', '--rate-scale', f'{speed}'])
+                                   '--wait-subscribers', '1', '--rate-scale', f'{speed}'])
     try:
         if not pipe.wait(lambda: len(pipe.human_labels) > n_labels, 300.0):
             return seen
