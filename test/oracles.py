@@ -65,3 +65,58 @@ def enumerated_statistics(paths, log_w, n_states):
             for n in range(M):
                 np.add.at(cross[m, n], (paths[:, t, m], paths[:, t, n]), w)
     return log_p, marg, trans, cross
+
+
+def kron_chain(startprobs, transmats):
+    """Flatten M chains into one: pi = kron(pi_m), A = kron(A_m) (joint state in C order)."""
+    pi, A = np.asarray(startprobs[0], float), np.asarray(transmats[0], float)
+    for p, B in zip(startprobs[1:], transmats[1:]):
+        pi, A = np.kron(pi, p), np.kron(A, B)
+    return pi, A
+
+
+def joint_state_means(chain_means):
+    """Mean of each joint state (C order): sum of the chains' contributions, by itertools."""
+    sizes = [len(W) for W in chain_means]
+    return np.array([sum(W[s] for W, s in zip(chain_means, states))
+                     for states in itertools.product(*[range(n) for n in sizes])])
+
+
+def diag_log_densities(X, means, covars):
+    """(T, K) log N(x_t; means[k], diag(covars[k])) from scipy.stats.norm, one state at a time."""
+    from scipy.stats import norm
+    covars = np.broadcast_to(covars, means.shape)
+    return np.stack([norm.logpdf(X, mu, np.sqrt(c)).sum(axis=1)
+                     for mu, c in zip(means, covars)], axis=1)
+
+
+def brute_forward_backward(log_b, pi, A):
+    """
+    Plain log-space forward-backward on one flattened chain (K states, dense K x K).
+
+    Returns log P(Y), gamma (T, K) and the summed two-slice posteriors (K, K).
+    """
+    T, K = log_b.shape
+    with np.errstate(divide='ignore'):
+        lpi, lA = np.log(pi), np.log(A)
+    la = np.empty((T, K))
+    lbeta = np.zeros((T, K))
+    la[0] = lpi + log_b[0]
+    for t in range(1, T):
+        la[t] = logsumexp(la[t - 1][:, None] + lA, axis=0) + log_b[t]
+    for t in range(T - 1, 0, -1):
+        lbeta[t - 1] = logsumexp(lA + (log_b[t] + lbeta[t])[None, :], axis=1)
+    log_p = logsumexp(la[-1])
+    gamma = np.exp(la + lbeta - log_p)
+    xi = np.zeros((K, K))
+    for t in range(1, T):
+        xi += np.exp(la[t - 1][:, None] + lA + (log_b[t] + lbeta[t])[None, :] - log_p)
+    return float(log_p), gamma, xi
+
+
+def chain_counts(xi, sizes, m):
+    """Per-chain two-slice counts of chain m from joint (K, K) two-slice posteriors."""
+    joint = np.array(list(itertools.product(*[range(n) for n in sizes])))
+    out = np.zeros((sizes[m], sizes[m]))
+    np.add.at(out, (joint[:, m][:, None], joint[:, m][None, :]), xi)
+    return out

@@ -87,9 +87,9 @@ def test_log_space_posteriors_equal_enumeration(topology):
     model = FactorialHMM(n_chains=2, n_states=3, topology=topology)
     model.startprob_, model.transmat_, model.means_, model.covars_ = pi, A, W, C
     X = rng.normal(0.0, 2.0, (4, 2))
-    model._validated()
     log_p, marg, trans, _ = enumerated_statistics(*enumerate_paths(X, pi, A, W, C), 3)
-    post = chains.Posteriors.exact_log_space(model._log_emissions(X), list(pi), list(A))
+    arrays = logspace.posterior_arrays(model.log_emissions(X), list(pi), list(A))
+    post = chains.Posteriors.from_log_space(arrays, list(A), [3, 3])
     assert post.log_likelihood == pytest.approx(log_p, rel=1e-12)
     for m in range(2):
         np.testing.assert_allclose(post.chain_marginals(m), marg[m], atol=1e-12)
@@ -102,8 +102,8 @@ def test_a_dropped_reachable_state_that_wins_later_sends_the_sequence_to_log_spa
     # Five left-to-right states pinned to state 0. Frame 1 underflows states 1-4 to exactly 0
     # (1000 nats worse) while state 0 keeps the normaliser healthy; frames 2-4 are explained
     # by states 3-4 (reachable through state 1 or 2) 600 nats better than by state 0, yet the
-    # filter gives them probability 0. No normaliser underflows (e^-600 > TINY), so only the
-    # dropped-state check can catch it; over three frames the far states win the posterior.
+    # filter gives them probability 0. No normaliser underflows, so only the dropped-state
+    # check can catch it; over three frames the far states win the posterior.
     A = np.zeros((5, 5))
     for i in range(5):
         for j, p in ((i, 0.6), (i + 1, 0.3), (i + 2, 0.1)):

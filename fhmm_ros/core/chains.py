@@ -1,23 +1,38 @@
 """
 Exact inference on M independent Markov chains whose joint state emits each frame.
 
-Numerics: scaled probabilities. Emissions enter as exp(log b_t - max_k log b_t) and every
-forward step is normalised by c_t, so log P(Y) = sum_t (log c_t + max_k log b_t) never
-underflows. The smoothing pass works on posteriors directly (gamma_{t-1} = alpha_{t-1} *
-A (gamma_t / pred_t)), so no quantity can overflow. Scaled filtering drops joint states whose
-probability underflows; when a frame is explained far better by such a dropped but reachable
-state than by every kept one (LOST_NATS), the sequence is recomputed exactly in log space
-(logspace.py). The joint state lives in an (N_1, ..., N_M) tensor; one transition step contracts
-each chain's axis with its own A_m in turn, costing O(K * sum_m N_m) for K = prod_m N_m, so
-the N^M x N^M joint transition matrix is never built (Ghahramani & Jordan 1997, sec. 3.1).
+Numerics: scaled probabilities where they are exact, log space (logspace.py) where they are
+not, decided by one invariant checked at every frame.
+
+Invariant (KEPT): at every frame t, every joint state s that is reachable in exact arithmetic
+(from pi's support through A's non-zeros, see Reachability) has an unnormalised filtered
+value a_t(s) = pred_t(s) * b_t(s) >= FLOOR = M K tiny / eps (tiny: the smallest normal
+float, eps: the machine epsilon). Every term the recursions can lose to underflow is below
+tiny, at most M K of them reach one entry, so under KEPT each kept entry, and hence log P(Y),
+the posteriors (gamma_{t-1} = alpha_{t-1} A (gamma_t / pred_t), with pred_t >= FLOOR so the
+ratio cannot overflow) and the two-slice counts, has relative error O(eps) per frame. Floats
+never create a positive value from a zero product, so a_t > 0 only on reachable states, and
+KEPT holds iff the count of entries >= FLOOR equals the count of reachable states: a check
+that catches every dropped reachable state, whatever it would have done later. A sequence
+that breaks KEPT at any frame is recomputed entirely in log space, which is exact for any
+dynamic range. Emissions enter as exp(log b_t - max over reachable states of log b_t), so
+the best reachable state has b = 1 and a frame far from every reachable state (a
+wrong-class motion) does not by itself break KEPT. The joint state lives in an
+(N_1, ..., N_M) tensor; one transition step contracts each chain's axis with its own A_m in
+turn, O(K sum_m N_m) for K = prod_m N_m, never building the joint transition matrix
+(Ghahramani & Jordan 1997, sec. 3.1).
 """
 
 from fhmm_ros.core import logspace
 import numpy as np
 
-TINY = 1e-280   # below this a normaliser has lost its precision: rescale the step
-MAX_EXP = 700.0  # exp() argument cap for unreachable states in a rescaled step
-LOST_NATS = 10.0  # a dropped reachable state this much better than all kept ones -> log space
+TINY = np.finfo(float).tiny
+EPS = np.finfo(float).eps
+
+
+def floor(sizes):
+    """FLOOR of the invariant KEPT for chains of these sizes: M K tiny / eps."""
+    return len(sizes) * float(np.prod(sizes)) * TINY / EPS
 
 
 def step(a, transmats, sizes):
@@ -62,82 +77,82 @@ def joint_startprob(startprobs):
     return p
 
 
-def scaled_emissions(log_b):
-    """Split (..., K) log-densities into exp(log_b - max over K) and those maxima."""
-    peak = log_b.max(axis=-1)
-    return np.exp(log_b - peak[..., None]), peak
-
-
-def _rescaled(pred, log_bt):
+def scaled_emissions(log_b, reachable):
     """
-    Emission row rescaled by its maximum over the states pred can reach, and that shift.
+    Split (..., K) log-densities into exp(log_b - peak) and peak, peak = max over reachable.
 
-    Used when the row-max scaling underflows on pred's support (a frame far from every
-    reachable state, e.g. a wrong-class motion); unreachable states are capped, not inf.
+    reachable: (..., K) bool broadcastable to log_b. Unreachable states (whose filtered value
+    is exactly zero) are capped at exp(0) so that no product overflows.
     """
-    shift = float(log_bt[pred > 0.0].max())
-    return np.exp(np.minimum(log_bt - shift, MAX_EXP)), shift
+    peak = np.max(np.where(reachable, log_b, -np.inf), axis=-1)
+    return np.exp(np.minimum(log_b - peak[..., None], 0.0)), peak
 
 
-def reachability(startprobs, transmats, n_frames):
+class _ChainReach:
+    """Reachable sets R_t of one chain: R_0 = supp(pi), R_{t+1} = successors of R_t."""
+
+    def __init__(self, pi, A):
+        self.allowed = np.asarray(A) > 0
+        self.sets = [np.asarray(pi) > 0]
+        self.seen = {self.sets[0].tobytes(): 0}
+        self.cycle = None      # (first index of the cycle, period) once a set repeats
+
+    def _grow(self, n_frames):
+        """Extend the sets until n_frames are known or the sequence of sets repeats."""
+        while self.cycle is None and len(self.sets) < n_frames:
+            nxt = self.allowed[self.sets[-1]].any(axis=0)
+            key = nxt.tobytes()
+            if key in self.seen:   # finitely many sets: the sequence is eventually periodic
+                first = self.seen[key]
+                self.cycle = (first, len(self.sets) - first)
+            else:
+                self.seen[key] = len(self.sets)
+                self.sets.append(nxt)
+
+    def index(self, frames):
+        """Index into self.sets of each frame number in the int array `frames`."""
+        self._grow(int(frames.max()) + 1 if frames.size else 0)
+        if self.cycle is None:
+            return frames
+        first, period = self.cycle
+        return np.where(frames < first, frames, first + (frames - first) % period)
+
+
+class Reachability:
     """
-    Joint states reachable at each frame in exact arithmetic, as a callable t -> (K,) bool.
+    Joint states reachable in exact arithmetic at each frame (outer product of chain sets).
 
-    Per chain the reachable set grows from pi's support through A's non-zeros until it stops
-    changing; the joint set is their outer product.
+    Terminates on any chain: a chain's sets are generated until one repeats (cycles,
+    periodic and ergodic chains included), then indexed periodically.
     """
-    per_chain = []
-    for pi, A in zip(startprobs, transmats):
-        sets = [pi > 0]
-        while len(sets) < n_frames:
-            nxt = (sets[-1].astype(float) @ (A > 0)) > 0
-            if np.array_equal(nxt, sets[-1]):
-                break
-            sets.append(nxt)
-        per_chain.append(sets)
-    cache = {}
 
-    def at(t):
-        key = tuple(min(t, len(sets) - 1) for sets in per_chain)
-        if key not in cache:
-            mask = np.ones(1, dtype=bool)
-            for sets, k in zip(per_chain, key):
-                mask = np.logical_and.outer(mask, sets[k]).reshape(-1)
-            cache[key] = mask
-        return cache[key]
-    return at
+    def __init__(self, startprobs, transmats):
+        self._chains = [_ChainReach(pi, A) for pi, A in zip(startprobs, transmats)]
 
+    def masks(self, start, stop):
+        """Return (stop - start, K) bool: reachable joint states at frames start..stop-1."""
+        frames = np.arange(start, stop)
+        mask = np.ones((len(frames), 1), dtype=bool)
+        for c in self._chains:
+            idx = c.index(frames)
+            rows = np.array(c.sets)[idx]
+            mask = (mask[:, :, None] & rows[:, None, :]).reshape(len(frames), -1)
+        return mask
 
-def lost_state_wins(log_bt, kept, reachable):
-    """Tell whether a reachable state the filter dropped beats every kept state by LOST_NATS."""
-    lost = reachable & ~kept
-    if not lost.any():
-        return False
-    best_kept = log_bt[kept].max() if kept.any() else -np.inf
-    return bool(log_bt[lost].max() > best_kept + LOST_NATS)
-
-
-def _lost_states_win(log_b, alpha, lengths, exact, make_reach):
-    """
-    (S,) bool: sequences where some frame's filter dropped a reachable state that wins.
-
-    Only frames whose best-explaining state has zero filtered probability can qualify
-    (lost_state_wins); they are found for all frames at once, and reachability is built only
-    when there is one. Sequences already marked `exact` are skipped.
-    """
-    T, S, _ = log_b.shape
-    top = log_b.argmax(axis=2)                                     # (T, S)
-    dropped = np.take_along_axis(alpha, top[..., None], axis=2)[..., 0] == 0.0
-    dropped &= np.arange(T)[:, None] < lengths[None, :]
-    dropped &= ~exact[None, :]
-    out = np.zeros(S, dtype=bool)
-    if not dropped.any():
+    def counts(self, start, stop):
+        """Return (stop - start,) int: number of reachable joint states at each frame."""
+        frames = np.arange(start, stop)
+        out = np.ones(len(frames), dtype=np.int64)
+        for c in self._chains:
+            idx = c.index(frames)
+            out *= np.array([s.sum() for s in c.sets])[idx]
         return out
-    reach = make_reach()
-    for t, i in zip(*np.nonzero(dropped)):
-        if not out[i]:
-            out[i] = lost_state_wins(log_b[t, i], alpha[t, i] > 0.0, reach(t))
-    return out
+
+
+def reachability(startprobs, transmats, n_frames=None):
+    """Return a callable t -> (K,) bool of the joint states reachable at frame t."""
+    reach = Reachability(startprobs, transmats)
+    return lambda t: reach.masks(t, t + 1)[0]
 
 
 class Posteriors:
@@ -155,10 +170,10 @@ class Posteriors:
         self._counts = counts  # two-slice counts computed in log space, when used
 
     @classmethod
-    def exact_log_space(cls, log_b, startprobs, transmats):
-        """Posteriors of one sequence computed entirely in log space (logspace.py)."""
-        gamma, counts, log_p = logspace.posterior_arrays(log_b, startprobs, transmats)
-        return cls(gamma, log_p, transmats, [len(p) for p in startprobs], counts=counts)
+    def from_log_space(cls, arrays, transmats, sizes):
+        """Posteriors from logspace.posterior_arrays' (gamma, counts, log P(Y))."""
+        gamma, counts, log_p = arrays
+        return cls(gamma, log_p, transmats, sizes, counts=counts)
 
     def chain_marginals(self, m):
         """<S_t^(m)>: (T, N_m) posterior of chain m alone."""
@@ -196,10 +211,10 @@ def forward_backward(log_bs, startprobs, transmats):
     Exact posteriors of several sequences, stepped together through time.
 
     log_bs: list of (T_i, K) log-densities. Forward: alpha_t = b_t * pred_t / c_t with
-    pred_t = A' alpha_{t-1}; log P(Y) = sum_t log c_t + shift_t. Smoothing: r_t = gamma_t /
+    pred_t = A' alpha_{t-1}; log P(Y) = sum_t log c_t + peak_t. Smoothing: r_t = gamma_t /
     pred_t, gamma_{t-1} = alpha_{t-1} * A r_t, starting from gamma = alpha at each sequence's
-    own end (shorter sequences are padded). A sequence whose filtering dropped a state that
-    later wins (lost_state_wins) is recomputed in log space. Returns a list of Posteriors.
+    own end (shorter sequences are padded). Sequences that break the invariant KEPT (module
+    docstring) at any frame are recomputed together in log space. Returns a list of Posteriors.
     """
     sizes = [len(p) for p in startprobs]
     lengths = np.array([len(x) for x in log_bs])
@@ -207,47 +222,49 @@ def forward_backward(log_bs, startprobs, transmats):
     log_b = np.zeros((T, S, K))
     for i, x in enumerate(log_bs):
         log_b[:len(x), i] = x
-    b, peak = scaled_emissions(log_b)
+    reach = Reachability(startprobs, transmats)
+    b, peak = scaled_emissions(log_b, reach.masks(0, T)[:, None, :])
+    n_reach = reach.counts(0, T)
+    lowest = floor(sizes)
     alpha = np.empty_like(b)
     preds = np.empty_like(b)
     c = np.empty((T, S))
-    exact = np.zeros(S, dtype=bool)   # needs the log-space recomputation
+    kept = np.ones(S, dtype=bool)
     pred = np.tile(joint_startprob(startprobs), (S, 1))
-    for t in range(T):
-        if t:
-            pred = step(alpha[t - 1], transmats, sizes)
-        preds[t] = pred
-        a = pred * b[t]
-        ct = a.sum(axis=1)
-        if not ct.min() > TINY:
-            for i in np.flatnonzero(~(ct > TINY)):
-                exact[i] |= t < lengths[i]
-                b[t, i], peak[t, i] = _rescaled(pred[i], log_b[t, i])
-                a[i] = pred[i] * b[t, i]
-                ct[i] = a[i].sum()
-        c[t] = ct
-        alpha[t] = a / ct[:, None]
-    exact |= _lost_states_win(log_b, alpha, lengths, exact,
-                              lambda: reachability(startprobs, transmats, T))
-    gamma = np.empty_like(b)
-    ratio = np.zeros_like(b)
-    ends = {int(n) - 1: np.flatnonzero(lengths == n) for n in np.unique(lengths)}
-    gamma[-1] = alpha[-1]
-    with np.errstate(divide='ignore', invalid='ignore'):
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        for t in range(T):
+            if t:
+                pred = step(alpha[t - 1], transmats, sizes)
+            preds[t] = pred
+            a = pred * b[t]
+            kept &= (np.count_nonzero(a >= lowest, axis=1) == n_reach[t]) | (t >= lengths)
+            ct = a.sum(axis=1)
+            c[t] = ct
+            alpha[t] = a / np.where(ct > 0.0, ct, 1.0)[:, None]
+        gamma = np.empty_like(b)
+        ratio = np.zeros_like(b)
+        ends = {int(n) - 1: np.flatnonzero(lengths == n) for n in np.unique(lengths)}
+        gamma[-1] = alpha[-1]
         for t in range(T - 1, 0, -1):
-            ratio[t] = np.where(gamma[t] > 0.0, gamma[t] / np.maximum(preds[t], 1e-300), 0.0)
+            # Under KEPT pred_t >= FLOOR wherever gamma_t > 0: the ratio is bounded by 1 / FLOOR.
+            seen = gamma[t] > 0.0
+            ratio[t] = np.where(seen, gamma[t] / np.where(seen, preds[t], 1.0), 0.0)
             g = alpha[t - 1] * step_back(ratio[t], transmats, sizes)
             gamma[t - 1] = g / g.sum(axis=1, keepdims=True)
             if t - 1 in ends:
                 gamma[t - 1, ends[t - 1]] = alpha[t - 1, ends[t - 1]]
-    out = []
-    for i, n in enumerate(lengths):
-        if exact[i]:
-            out.append(Posteriors.exact_log_space(log_bs[i], startprobs, transmats))
-            continue
+    out = [None] * S
+    redo = np.flatnonzero(~kept)
+    if redo.size:
+        arrays = logspace.posterior_arrays_batch([log_bs[i] for i in redo], startprobs,
+                                                 transmats)
+        for i, arr in zip(redo, arrays):
+            out[i] = Posteriors.from_log_space(arr, transmats, sizes)
+    for i in np.flatnonzero(kept):
+        n = lengths[i]
         log_p = np.sum(np.log(c[:n, i])) + np.sum(peak[:n, i])
-        out.append(Posteriors(gamma[:n, i], log_p, transmats, sizes, alpha=alpha[:n, i],
-                              ratio=ratio[:n, i]))
+        out[i] = Posteriors(gamma[:n, i], log_p, transmats, sizes, alpha=alpha[:n, i],
+                            ratio=ratio[:n, i])
     return out
 
 
@@ -282,38 +299,31 @@ def log_likelihood(log_b_chunks, startprobs, transmats, exact_chunks=None):
     """
     Return log P(Y) by the scaled forward pass in O(K) memory, over chunks of log_b.
 
-    exact_chunks: a callable returning the chunks again; used to recompute log P(Y) in log
-    space when scaled filtering dropped a state that later wins (see lost_state_wins).
+    exact_chunks: a callable returning the chunks again, used to recompute log P(Y) in log
+    space as soon as a frame breaks the invariant KEPT (module docstring). Without it the
+    log-space pass runs on the chunks directly (they must then be re-iterable).
     """
     sizes = [len(p) for p in startprobs]
+    reach = Reachability(startprobs, transmats)
+    lowest = floor(sizes)
     a = None
     total = 0.0
     offset = 0
-    reach = None
     for log_b in log_b_chunks:
-        b, peak = scaled_emissions(log_b)
-        top = log_b.argmax(axis=1)
-        total += float(np.sum(peak))
-        norms = np.empty(b.shape[0])
-        for t in range(b.shape[0]):
+        n = log_b.shape[0]
+        b, peak = scaled_emissions(log_b, reach.masks(offset, offset + n))
+        n_reach = reach.counts(offset, offset + n)
+        norms = np.empty(n)
+        for t in range(n):
             pred = joint_startprob(startprobs)[None] if a is None else step(a, transmats, sizes)
             a = pred * b[t]
-            ct = a.sum()
-            doubtful = not ct > TINY or a[0, top[t]] == 0.0
-            if doubtful and exact_chunks is not None and reach is None:
-                reach = reachability(startprobs, transmats, 10 ** 9)   # only when needed
-            if doubtful and exact_chunks is not None and (
-                    not ct > TINY or lost_state_wins(log_b[t], a[0] > 0.0, reach(offset + t))):
-                return logspace.log_likelihood(exact_chunks(), startprobs, transmats)
-            if not ct > TINY:
-                bt, shift = _rescaled(pred[0], log_b[t])
-                total += shift - peak[t]
-                a = pred * bt
-                ct = a.sum()
-            norms[t] = ct
-            a = a / ct
-        offset += b.shape[0]
-        total += float(np.sum(np.log(norms)))
+            if np.count_nonzero(a >= lowest) != n_reach[t]:
+                chunks = log_b_chunks if exact_chunks is None else exact_chunks()
+                return logspace.log_likelihood(chunks, startprobs, transmats)
+            norms[t] = a.sum()
+            a = a / norms[t]
+        offset += n
+        total += float(np.sum(np.log(norms)) + np.sum(peak))
     return float(total)
 
 
