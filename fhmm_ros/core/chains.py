@@ -1,26 +1,38 @@
 """
 Exact inference on M independent Markov chains whose joint state emits each frame.
 
-Numerics: scaled probabilities where they are exact, log space (logspace.py) where they are
-not, decided by one invariant checked at every frame.
+Numerics: scaled probabilities, certified exact by a bound on what they lose; log space
+(logspace.py) for the sequences the bound does not certify.
 
-Invariant (KEPT): at every frame t, every joint state s that is reachable in exact arithmetic
-(from pi's support through A's non-zeros, see Reachability) has an unnormalised filtered
-value a_t(s) = pred_t(s) * b_t(s) >= FLOOR = M K tiny / eps (tiny: the smallest normal
-float, eps: the machine epsilon). Every term the recursions can lose to underflow is below
-tiny, at most M K of them reach one entry, so under KEPT each kept entry, and hence log P(Y),
-the posteriors (gamma_{t-1} = alpha_{t-1} A (gamma_t / pred_t), with pred_t >= FLOOR so the
-ratio cannot overflow) and the two-slice counts, has relative error O(eps) per frame. Floats
-never create a positive value from a zero product, so a_t > 0 only on reachable states, and
-KEPT holds iff the count of entries >= FLOOR equals the count of reachable states: a check
-that catches every dropped reachable state, whatever it would have done later. A sequence
-that breaks KEPT at any frame is recomputed entirely in log space, which is exact for any
-dynamic range. Emissions enter as exp(log b_t - max over reachable states of log b_t), so
-the best reachable state has b = 1 and a frame far from every reachable state (a
-wrong-class motion) does not by itself break KEPT. The joint state lives in an
-(N_1, ..., N_M) tensor; one transition step contracts each chain's axis with its own A_m in
-turn, O(K sum_m N_m) for K = prod_m N_m, never building the joint transition matrix
-(Ghahramani & Jordan 1997, sec. 3.1).
+The scaled forward pass stores alpha_t = a_t / c_t, a_t = pred_t * b_t, c_t = sum a_t, with
+b_t = exp(log b_t - peak_t), peak_t the maximum of log b_t over the joint states reachable
+at t in exact arithmetic (from pi's support through A's non-zeros, see Reachability), so
+b_t <= 1 on every reachable state. Entries with a_t(s) < FLOOR = M K tiny / eps (tiny: the
+smallest normal float, eps: the machine epsilon) are set to zero ("dropped"). Every term
+the recursions lose to underflow is below tiny and at most M K of them reach one entry, so
+every kept entry is exact to O(eps) relative and the computed pass is exactly the sum over
+the paths that avoid dropped entries. Let e_t >= 0 be the missing forward mass, relative to
+the computed normalisers. Then e_t = delta_t + b_t * (A' e_{t-1}) / c_t, where delta_t is
+the mass dropped at t, bounded entry-wise by (pred_t(s) + M K tiny) * exp(log b_t(s) -
+peak_t) / c_t; A' preserves mass and b_t <= 1 on reachable states (the only ones e_t can
+occupy), so
+
+    E_t = delta_t + E_{t-1} / c_t >= sum_s e_t(s)        (computed in log space),
+
+and log P(Y) lies in [L, L + log(1 + E_T)] for the scaled value L, while the posteriors of
+every frame are off by at most E_T / (1 + E_T) in total variation.
+
+Invariant (CERTIFIED): a sequence's scaled results are used only if E_T <= eps, i.e. the
+dropped mass is below one rounding error of the result; otherwise the whole sequence is
+recomputed in log space, which is exact for any dynamic range. No threshold is tuned: FLOOR
+and eps come from the float format. E never decreases (c_t <= 1), so a pass can give up at
+the first frame where E_t > eps. Because every kept entry has pred_t >= FLOOR, the smoothing
+ratio gamma_t / pred_t <= 1 / FLOOR cannot overflow (gamma_{t-1} = alpha_{t-1} A (gamma_t /
+pred_t)). A frame far from every reachable state (a wrong-class motion) rescales through
+peak_t instead of underflowing. The joint state lives in an (N_1, ..., N_M) tensor; one
+transition step contracts each chain's axis with its own A_m in turn, O(K sum_m N_m) for
+K = prod_m N_m, never building the joint transition matrix (Ghahramani & Jordan 1997,
+sec. 3.1).
 """
 
 from fhmm_ros.core import logspace
@@ -28,11 +40,42 @@ import numpy as np
 
 TINY = np.finfo(float).tiny
 EPS = np.finfo(float).eps
+LOG_EPS = float(np.log(EPS))
 
 
 def floor(sizes):
-    """FLOOR of the invariant KEPT for chains of these sizes: M K tiny / eps."""
+    """FLOOR below which a scaled entry is dropped (module docstring): M K tiny / eps."""
     return len(sizes) * float(np.prod(sizes)) * TINY / EPS
+
+
+def scaled_update(pred, log_b, peak, reachable, lowest, lost):
+    """
+    One certified scaled filtering step on (..., K) predictions, vectorised over the rest.
+
+    Return (alpha, log c, log delta): the normalised kept values, the log normaliser and the
+    log of the bound on the mass dropped now, relative to c (module docstring). lost: M K tiny.
+    """
+    a = pred * np.exp(np.minimum(log_b - peak[..., None], 0.0))
+    low = a < lowest
+    a[low] = 0.0
+    c = a.sum(axis=-1)
+    with np.errstate(divide='ignore'):
+        log_c = np.log(c)
+    alpha = a / np.where(c > 0.0, c, 1.0)[..., None]
+    drop = low & reachable
+    if not drop.any():
+        return alpha, log_c, np.full(log_c.shape, -np.inf)
+    with np.errstate(divide='ignore'):
+        bound = np.where(drop, np.log(pred + lost) + log_b - peak[..., None], -np.inf)
+    top = bound.max(axis=-1)
+    shift = np.maximum(top, -1e300)
+    log_delta = shift + np.log(np.exp(bound - shift[..., None]).sum(axis=-1)) - log_c
+    return alpha, log_c, np.where(top > -np.inf, log_delta, -np.inf)
+
+
+def grow_bound(log_E, log_c, log_delta):
+    """Return log E_t = log(delta_t + E_{t-1} / c_t) (module docstring)."""
+    return np.logaddexp(log_delta, log_E - log_c)
 
 
 def step(a, transmats, sizes):
@@ -77,15 +120,9 @@ def joint_startprob(startprobs):
     return p
 
 
-def scaled_emissions(log_b, reachable):
-    """
-    Split (..., K) log-densities into exp(log_b - peak) and peak, peak = max over reachable.
-
-    reachable: (..., K) bool broadcastable to log_b. Unreachable states (whose filtered value
-    is exactly zero) are capped at exp(0) so that no product overflows.
-    """
-    peak = np.max(np.where(reachable, log_b, -np.inf), axis=-1)
-    return np.exp(np.minimum(log_b - peak[..., None], 0.0)), peak
+def reachable_peak(log_b, reachable):
+    """Return peak_t = max of (..., K) log-densities over the reachable states (..., K bool)."""
+    return np.max(np.where(reachable, log_b, -np.inf), axis=-1)
 
 
 class _ChainReach:
@@ -213,8 +250,8 @@ def forward_backward(log_bs, startprobs, transmats):
     log_bs: list of (T_i, K) log-densities. Forward: alpha_t = b_t * pred_t / c_t with
     pred_t = A' alpha_{t-1}; log P(Y) = sum_t log c_t + peak_t. Smoothing: r_t = gamma_t /
     pred_t, gamma_{t-1} = alpha_{t-1} * A r_t, starting from gamma = alpha at each sequence's
-    own end (shorter sequences are padded). Sequences that break the invariant KEPT (module
-    docstring) at any frame are recomputed together in log space. Returns a list of Posteriors.
+    own end (shorter sequences are padded). Sequences the bound does not certify (module
+    docstring) are recomputed together in log space. Returns a list of Posteriors.
     """
     sizes = [len(p) for p in startprobs]
     lengths = np.array([len(x) for x in log_bs])
@@ -223,30 +260,34 @@ def forward_backward(log_bs, startprobs, transmats):
     for i, x in enumerate(log_bs):
         log_b[:len(x), i] = x
     reach = Reachability(startprobs, transmats)
-    b, peak = scaled_emissions(log_b, reach.masks(0, T)[:, None, :])
-    n_reach = reach.counts(0, T)
-    lowest = floor(sizes)
-    alpha = np.empty_like(b)
-    preds = np.empty_like(b)
-    c = np.empty((T, S))
-    kept = np.ones(S, dtype=bool)
+    masks = reach.masks(0, T)
+    peak = reachable_peak(log_b, masks[:, None, :])
+    lowest, lost = floor(sizes), len(sizes) * K * TINY
+    alpha = np.empty_like(log_b)
+    preds = np.empty_like(log_b)
+    log_c = np.zeros((T, S))
+    log_E = np.full(S, -np.inf)
+    certified = np.ones(S, dtype=bool)
     pred = np.tile(joint_startprob(startprobs), (S, 1))
     with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
         for t in range(T):
             if t:
                 pred = step(alpha[t - 1], transmats, sizes)
             preds[t] = pred
-            a = pred * b[t]
-            kept &= (np.count_nonzero(a >= lowest, axis=1) == n_reach[t]) | (t >= lengths)
-            ct = a.sum(axis=1)
-            c[t] = ct
-            alpha[t] = a / np.where(ct > 0.0, ct, 1.0)[:, None]
-        gamma = np.empty_like(b)
-        ratio = np.zeros_like(b)
+            alpha[t], lc, log_delta = scaled_update(pred, log_b[t], peak[t], masks[t], lowest,
+                                                    lost)
+            live = t < lengths
+            log_c[t] = np.where(live, lc, 0.0)
+            log_E = np.where(live, grow_bound(log_E, lc, log_delta), log_E)
+            certified &= ~(log_E > LOG_EPS)
+            if not certified.any():
+                break      # every sequence goes to log space: the scaled pass is not needed
+        gamma = np.empty_like(alpha)
+        ratio = np.zeros_like(alpha)
         ends = {int(n) - 1: np.flatnonzero(lengths == n) for n in np.unique(lengths)}
         gamma[-1] = alpha[-1]
-        for t in range(T - 1, 0, -1):
-            # Under KEPT pred_t >= FLOOR wherever gamma_t > 0: the ratio is bounded by 1 / FLOOR.
+        for t in range(T - 1 if certified.any() else 0, 0, -1):
+            # pred_t >= FLOOR wherever gamma_t > 0 (module docstring): the ratio is finite.
             seen = gamma[t] > 0.0
             ratio[t] = np.where(seen, gamma[t] / np.where(seen, preds[t], 1.0), 0.0)
             g = alpha[t - 1] * step_back(ratio[t], transmats, sizes)
@@ -254,15 +295,15 @@ def forward_backward(log_bs, startprobs, transmats):
             if t - 1 in ends:
                 gamma[t - 1, ends[t - 1]] = alpha[t - 1, ends[t - 1]]
     out = [None] * S
-    redo = np.flatnonzero(~kept)
+    redo = np.flatnonzero(~certified)
     if redo.size:
         arrays = logspace.posterior_arrays_batch([log_bs[i] for i in redo], startprobs,
                                                  transmats)
         for i, arr in zip(redo, arrays):
             out[i] = Posteriors.from_log_space(arr, transmats, sizes)
-    for i in np.flatnonzero(kept):
+    for i in np.flatnonzero(certified):
         n = lengths[i]
-        log_p = np.sum(np.log(c[:n, i])) + np.sum(peak[:n, i])
+        log_p = np.sum(log_c[:n, i]) + np.sum(peak[:n, i])
         out[i] = Posteriors(gamma[:n, i], log_p, transmats, sizes, alpha=alpha[:n, i],
                             ratio=ratio[:n, i])
     return out
@@ -297,33 +338,36 @@ def posteriors(log_b, startprobs, transmats):
 
 def log_likelihood(log_b_chunks, startprobs, transmats, exact_chunks=None):
     """
-    Return log P(Y) by the scaled forward pass in O(K) memory, over chunks of log_b.
+    Return log P(Y) by the certified scaled forward pass in O(K) memory, over chunks of log_b.
 
     exact_chunks: a callable returning the chunks again, used to recompute log P(Y) in log
-    space as soon as a frame breaks the invariant KEPT (module docstring). Without it the
-    log-space pass runs on the chunks directly (they must then be re-iterable).
+    space as soon as the bound on the dropped mass exceeds eps (module docstring). Without
+    it the chunks must be re-iterable (e.g. a list).
     """
     sizes = [len(p) for p in startprobs]
+    K = int(np.prod(sizes))
     reach = Reachability(startprobs, transmats)
-    lowest = floor(sizes)
-    a = None
+    lowest, lost = floor(sizes), len(sizes) * K * TINY
+    alpha = None
+    log_E = -np.inf
     total = 0.0
     offset = 0
-    for log_b in log_b_chunks:
-        n = log_b.shape[0]
-        b, peak = scaled_emissions(log_b, reach.masks(offset, offset + n))
-        n_reach = reach.counts(offset, offset + n)
-        norms = np.empty(n)
-        for t in range(n):
-            pred = joint_startprob(startprobs)[None] if a is None else step(a, transmats, sizes)
-            a = pred * b[t]
-            if np.count_nonzero(a >= lowest) != n_reach[t]:
-                chunks = log_b_chunks if exact_chunks is None else exact_chunks()
-                return logspace.log_likelihood(chunks, startprobs, transmats)
-            norms[t] = a.sum()
-            a = a / norms[t]
-        offset += n
-        total += float(np.sum(np.log(norms)) + np.sum(peak))
+    with np.errstate(divide='ignore', invalid='ignore'):
+        for log_b in log_b_chunks:
+            n = log_b.shape[0]
+            masks = reach.masks(offset, offset + n)
+            peak = reachable_peak(log_b, masks)
+            for t in range(n):
+                pred = (joint_startprob(startprobs)[None] if alpha is None
+                        else step(alpha, transmats, sizes))
+                alpha, log_c, log_delta = scaled_update(pred, log_b[t:t + 1], peak[t:t + 1],
+                                                        masks[t], lowest, lost)
+                log_E = grow_bound(log_E, log_c[0], log_delta[0])
+                if not log_E <= LOG_EPS:
+                    chunks = log_b_chunks if exact_chunks is None else exact_chunks()
+                    return logspace.log_likelihood(chunks, startprobs, transmats)
+                total += log_c[0] + peak[t]
+            offset += n
     return float(total)
 
 

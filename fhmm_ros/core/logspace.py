@@ -38,14 +38,18 @@ class LogTransitions:
 
     def contract(self, x):
         """Return log sum_i A[i, j] exp(x[b, i, r]) for x (B, N, R): (B, N, R)."""
-        terms = x[:, self.src, :] + self.log_w[None, :, None]
         if not len(self.src):
             return np.full_like(x, -np.inf)
-        peak = np.maximum.reduceat(terms, self.starts, axis=1)
-        shift = np.where(peak > -np.inf, peak, 0.0)
+        terms = x[:, self.src, :]
+        terms += self.log_w[None, :, None]
+        # The exact maximum of each output's terms; a -inf one (no finite term) becomes a
+        # huge finite shift so that exp(-inf - shift) = 0 and the output stays -inf.
+        shift = np.maximum(np.maximum.reduceat(terms, self.starts, axis=1), -1e300)
+        terms -= shift[:, self.segment]
+        np.exp(terms, out=terms)
         with np.errstate(divide='ignore'):
-            out = shift + np.log(np.add.reduceat(np.exp(terms - shift[:, self.segment]),
-                                                 self.starts, axis=1))
+            out = np.log(np.add.reduceat(terms, self.starts, axis=1))
+        out += shift
         if self.all_cols:
             return out
         full = np.full(x.shape, -np.inf)
@@ -135,34 +139,41 @@ def forward_batch(log_bs, startprobs, transmats, backward=True):
     return la, lbeta, log_p, log_b
 
 
-def two_slice_counts(la, lq, log_p, shape, fwd, m):
+def two_slice_counts(la, lq, log_p, shape, fwd, m, starts):
     """
-    sum_t P(s^(m)_{t-1} = i, s^(m)_t = j | Y) for one sequence, (N_m, N_m).
+    Per-sequence sum_t P(s^(m)_{t-1} = i, s^(m)_t = j | Y): a list of (N_m, N_m) arrays.
 
-    xi^m_t(i, j) = exp(p_{t-1}(i, rest) + log A_m[i, j] + q_t(j, rest) - log P(Y)) summed
-    over rest and t, with p = log alpha propagated through every chain but m and q = log b +
-    log beta; each term is a probability, so it is exponentiated directly.
+    la: (F, K) log alpha_{t-1} and lq: (F, K) log b_t + log beta_t of F frame pairs of
+    several sequences, one after the other (sequence k's pairs start at starts[k]); log_p:
+    (F,) log P(Y) of each pair's sequence. xi^m_t(i, j) = exp(p_{t-1}(i, rest) + log A_m[i, j]
+    + q_t(j, rest) - log P(Y)) summed over rest and t, with p = log alpha propagated through
+    every chain but m; each term is a probability, so it is exponentiated directly.
     """
-    T = la.shape[0]
+    F = la.shape[0]
     n = shape[m]
-    counts = np.zeros((n, n))
-    if T < 2:
-        return counts
     trans = fwd[m]
-    p = la[:-1].reshape((T - 1,) + shape)
-    for other, t in enumerate(fwd):
-        if other != m:
-            p = contract_axis(p, t, other)
-    p = np.moveaxis(p, 1 + m, 1).reshape(T - 1, n, -1)
-    q = np.moveaxis(lq[1:].reshape((T - 1,) + shape), 1 + m, 1).reshape(T - 1, n, -1)
-    step = max(1, BLOCK // max(1, len(trans.src) * p.shape[2]))
-    total = np.zeros(len(trans.src))
-    for a in range(0, T - 1, step):
-        terms = (p[a:a + step, trans.src] + q[a:a + step, trans.dst]
-                 + (trans.log_w - log_p)[None, :, None])
-        total += np.exp(terms).sum(axis=(0, 2))
-    counts[trans.src, trans.dst] = total
-    return counts
+    per_frame = np.zeros((F, len(trans.src)))
+    if F:
+        p = la.reshape((F,) + shape)
+        for other, t in enumerate(fwd):
+            if other != m:
+                p = contract_axis(p, t, other)
+        p = np.moveaxis(p, 1 + m, 1).reshape(F, n, -1)
+        q = np.moveaxis(lq.reshape((F,) + shape), 1 + m, 1).reshape(F, n, -1)
+        q = q - log_p[:, None, None]
+        step = max(1, BLOCK // max(1, len(trans.src) * p.shape[2]))
+        for a in range(0, F, step):
+            terms = p[a:a + step, trans.src]
+            terms += q[a:a + step, trans.dst]
+            terms += trans.log_w[None, :, None]
+            per_frame[a:a + step] = np.exp(terms, out=terms).sum(axis=2)
+    out = []
+    bounds = list(starts) + [F]
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        counts = np.zeros((n, n))
+        counts[trans.src, trans.dst] = per_frame[a:b].sum(axis=0)
+        out.append(counts)
+    return out
 
 
 def posterior_arrays_batch(log_bs, startprobs, transmats):
@@ -171,15 +182,15 @@ def posterior_arrays_batch(log_bs, startprobs, transmats):
     shape = tuple(sizes)
     fwd, _ = log_transitions(transmats)
     la, lbeta, log_p, log_b = forward_batch(log_bs, startprobs, transmats)
-    out = []
-    for i, x in enumerate(log_bs):
-        n = len(x)
-        a, lb = la[:n, i], lbeta[:n, i]
-        gamma = np.exp(a + lb - log_p[i])
-        lq = log_b[:n, i] + lb
-        counts = [two_slice_counts(a, lq, log_p[i], shape, fwd, m) for m in range(len(sizes))]
-        out.append((gamma, counts, float(log_p[i])))
-    return out
+    lengths = np.array([len(x) for x in log_bs])
+    gammas = [np.exp(la[:n, i] + lbeta[:n, i] - log_p[i]) for i, n in enumerate(lengths)]
+    prev = np.concatenate([la[:n - 1, i] for i, n in enumerate(lengths)])
+    nxt = np.concatenate([log_b[1:n, i] + lbeta[1:n, i] for i, n in enumerate(lengths)])
+    pair_log_p = np.repeat(log_p, lengths - 1)
+    starts = np.concatenate([[0], np.cumsum(lengths - 1)[:-1]])
+    counts = [two_slice_counts(prev, nxt, pair_log_p, shape, fwd, m, starts)
+              for m in range(len(sizes))]
+    return [(g, [c[i] for c in counts], float(log_p[i])) for i, g in enumerate(gammas)]
 
 
 def posterior_arrays(log_b, startprobs, transmats):
