@@ -7,11 +7,20 @@ each window length it times, in this process: the bank's incremental sliding win
 (fhmm_ros.core.bank), the same with one WindowScorer per model, and re-scoring the whole
 window with model.score every frame (the naive baseline), plus the bank in segment mode. The
 arithmetic floor is the multiply-adds one frame needs (emissions + transitions), timed as
-bare numpy products.
+bare numpy products. With --baseline TREE (a checkout of another version, e.g. /work/main)
+the same bank timings are taken in a subprocess that imports fhmm_ros from TREE, on the same
+models and stream, in this run, and printed as a before/after ratio; the certified gaps of
+this version and the exact log-space bank (exact=True) are timed too.
 Usage: python bench/recognizer_cost.py [--frames 300] [--windows 30 60 120 240]
-    [--models default|random]
+    [--models default|random] [--baseline /work/main]
 """
 import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
 import time
 
 from fhmm_ros.core import FactorialHMM
@@ -64,6 +73,46 @@ def arithmetic_floor(n_models, n_filters, repeats=2000):
     return (time.perf_counter() - t0) / repeats
 
 
+def bank_costs(models, stream, windows, frames, n_filters, **kwargs):
+    """Microseconds per frame of BankScorer in segment mode and per window (kwargs: exact)."""
+    segment = BankScorer(models, window=None, **kwargs)
+    out = {'segment': per_frame(segment.update, stream[:frames]) * 1e6}
+    for w in windows:
+        bank = BankScorer(models, window=w, n_filters=n_filters, **kwargs)
+        for y in stream[:w]:
+            bank.update(y)
+        out[str(w)] = per_frame(bank.update, stream[w:w + frames]) * 1e6
+    return out
+
+
+def baseline_costs(tree, models, stream, windows, frames, n_filters):
+    """Run bank_costs with fhmm_ros imported from another checkout, in a subprocess."""
+    with tempfile.TemporaryDirectory() as tmp:
+        arrays = {'stream': stream}
+        for i, m in enumerate(models):
+            arrays.update({f'{i}_pi': m.startprob_, f'{i}_A': m.transmat_,
+                           f'{i}_W': m.means_, f'{i}_C': m.covars_})
+        np.savez(pathlib.Path(tmp) / 'bank.npz', **arrays)
+        code = (
+            'import json, sys, numpy as np\n'
+            f'sys.path.insert(0, {str(pathlib.Path(__file__).parent)!r})\n'
+            'from recognizer_cost import bank_costs\n'
+            'from fhmm_ros.core import FactorialHMM\n'
+            f'z = np.load({str(pathlib.Path(tmp) / "bank.npz")!r})\n'
+            'models = []\n'
+            f'for i in range({len(models)}):\n'
+            '    m = FactorialHMM(n_chains=2, n_states=15)\n'
+            "    m.startprob_, m.transmat_ = z[f'{i}_pi'], z[f'{i}_A']\n"
+            "    m.means_, m.covars_ = z[f'{i}_W'], z[f'{i}_C']\n"
+            '    models.append(m)\n'
+            f"print(json.dumps(bank_costs(models, z['stream'], {list(windows)}, {frames}, "
+            f'{n_filters})))\n')
+        env = dict(os.environ, PYTHONPATH=str(tree))
+        out = subprocess.run([sys.executable, '-c', code], env=env, cwd=str(tree), check=True,
+                             capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--frames', type=int, default=300)
@@ -71,6 +120,8 @@ def main(argv=None):
     parser.add_argument('--filters', type=int, default=4)
     parser.add_argument('--models', choices=('default', 'random'), default='default',
                         help='the default library and its motions, or random-walk models')
+    parser.add_argument('--baseline', default=None,
+                        help='another checkout (e.g. /work/main) to time the bank of, in this run')
     args = parser.parse_args(argv)
     n_frames = max(args.windows) + args.frames
     if args.models == 'default':
@@ -109,6 +160,24 @@ def main(argv=None):
               f'{t_rescore / t_bank:>13.1f}x')
     floor = arithmetic_floor(len(models), args.filters)
     print(f'\narithmetic floor (bare numpy products of one frame): {floor * 1e6:.0f} us')
+    if args.baseline:
+        before = baseline_costs(args.baseline, models, stream, args.windows, args.frames,
+                                args.filters)
+        after = bank_costs(models, stream, args.windows, args.frames, args.filters)
+        exact = bank_costs(models, stream, args.windows, args.frames, args.filters, exact=True)
+        print(f'\nbank, us/frame: baseline {args.baseline} vs this tree (certified) vs exact=True')
+        print(f'{"mode":>8} {"baseline":>9} {"this":>9} {"ratio":>7} {"exact":>9} {"ratio":>7}')
+        for key in before:
+            print(f'{key:>8} {before[key]:>9.0f} {after[key]:>9.0f} '
+                  f'{after[key] / before[key]:>6.2f}x {exact[key]:>9.0f} '
+                  f'{exact[key] / before[key]:>6.2f}x')
+        gaps = BankScorer(models, window=max(args.windows), n_filters=args.filters)
+        uncertified = 0
+        for y in stream[:max(args.windows) + args.frames]:
+            gaps.update(y)
+            uncertified += int(np.sum(~gaps.certified))
+        print(f'uncertified (model, frame) values in window {max(args.windows)}: {uncertified} '
+              f'of {len(models) * (max(args.windows) + args.frames)}')
 
 
 if __name__ == '__main__':

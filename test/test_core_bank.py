@@ -52,3 +52,40 @@ def test_bank_reset_starts_a_new_segment(library):
         log_p, n = bank.update(y)
     assert n == 15
     np.testing.assert_allclose(log_p, [m.score(X[20:35]) for m in models], rtol=1e-10)
+
+
+def test_the_exact_bank_equals_batch_score_on_tight_models(library):
+    models, X = library
+    tight = []
+    for m in models[:2] + models[-1:]:
+        t = type(m)(n_chains=m.n_chains, n_states=m.n_states) if hasattr(m, 'n_chains') else (
+            GaussianHMM(n_states=m.n_states))
+        t.startprob_, t.transmat_, t.means_ = m.startprob_, m.transmat_, m.means_
+        t.covars_ = np.full_like(np.asarray(m.covars_, float), 1e-3)
+        tight.append(t)
+    exact = BankScorer(tight, exact=True)
+    bounded = BankScorer(tight)
+    for t, y in enumerate(X[:40]):
+        log_p, n = exact.update(y)
+        value, _ = bounded.update(y)
+        truth = np.array([m.score(X[:t + 1]) for m in tight])
+        np.testing.assert_allclose(log_p, truth, rtol=1e-10)
+        assert np.all(value <= truth + 1e-9 * np.abs(truth))
+        assert np.all(truth <= value + bounded.gaps + 1e-9 * np.abs(truth))
+        assert np.all(value[bounded.certified] == pytest.approx(truth[bounded.certified],
+                                                                rel=1e-10))
+
+
+def test_a_bank_reports_the_gap_of_a_lost_advantage_and_its_exact_mode_keeps_it():
+    model = GaussianHMM(n_states=3, topology='left-to-right')
+    model.startprob_ = np.array([1.0, 0.0, 0.0])
+    model.transmat_ = np.array([[0.9, 0.09, 0.01], [0.0, 0.9, 0.1], [0.0, 0.0, 1.0]])
+    model.means_, model.covars_ = np.array([[0.0], [1.0], [5.0]]), np.full((3, 1), 1e-3)
+    X = np.concatenate([[[0.0]], np.ones((2, 1)), np.full((200, 1), 0.491)])
+    bank, exact = BankScorer([model]), BankScorer([model], exact=True)
+    for y in X:
+        value, _ = bank.update(y)
+        truth, _ = exact.update(y)
+    assert truth[0] == pytest.approx(model.score(X), rel=1e-12)
+    assert value[0] < truth[0] - 100.0 and not bank.certified[0]
+    assert truth[0] <= value[0] + bank.gaps[0]

@@ -4,12 +4,14 @@ A bank of models scored together on a live stream, one frame at a time.
 Recognition scores every model of a library on every frame. Models whose chains have the same
 sizes are stacked so that each frame costs a few numpy calls per group instead of per model:
 one matrix-vector product for all emission densities, one batched product per chain for all
-forward filters. Numerics (including the lower-bound caveat after frames only dropped states
-explain) and the staggered sliding window are those of online.py.
+forward filters. Numerics and the staggered sliding window are those of online.py: each value
+comes with a gap (``gaps``) such that the exact log-likelihood lies in [value, value + gap];
+gap <= eps means exact to rounding. exact=True filters in log space (gap 0, slower).
 """
-from fhmm_ros.core import chains
+from fhmm_ros.core import chains, logspace
 from fhmm_ros.core.emissions import LOG_2PI
 import numpy as np
+from scipy.special import logsumexp
 
 
 def _emission_terms(model):
@@ -21,10 +23,35 @@ def _emission_terms(model):
     return precision, means * precision, const
 
 
+class _GroupLogTransitions(logspace.LogTransitions):
+    """One chain's transitions in G models: the union of their non-zeros, log weights per model."""
+
+    def __init__(self, As):
+        super().__init__(np.any(np.asarray(As) > 0, axis=0).astype(float))
+        with np.errstate(divide='ignore'):
+            self.log_w = np.log(np.asarray(As)[:, self.src, self.dst])    # (G, nnz)
+
+    def contract_group(self, x):
+        """Return log sum_i A_g[i, j] exp(x[g, b, i, r]) for x (G, B, N, R)."""
+        G, B, n, R = x.shape
+        w = self.log_w
+        terms = x[:, :, self.src, :] + w[:, None, :, None]
+        shift = np.maximum(np.maximum.reduceat(terms, self.starts, axis=2), -1e300)
+        terms -= shift[:, :, self.segment]
+        np.exp(terms, out=terms)
+        with np.errstate(divide='ignore'):
+            out = np.log(np.add.reduceat(terms, self.starts, axis=2)) + shift
+        if self.all_cols:
+            return out
+        full = np.full(x.shape, -np.inf)
+        full[:, :, self.cols] = out
+        return full
+
+
 class _Group:
     """Models with identical chain sizes: stacked parameters and (G, S, K) forward filters."""
 
-    def __init__(self, models, entry):
+    def __init__(self, models, entry, exact=False):
         self.sizes = [len(p) for p in models[0].chain_parameters()[0]]
         terms = [_emission_terms(m) for m in models]
         # [precision | -2 precision * mean] (G*K, 2D): one product gives the quadratic form.
@@ -38,8 +65,34 @@ class _Group:
             starts = [p[0] for p in params]
         self.entry = np.stack([chains.joint_startprob(s) for s in starts])  # (G, K)
         self.G, self.K = len(models), self.entry.shape[1]
-        self.alpha = np.empty((self.G, 0, self.K))
+        self.exact = bool(exact)
+        self.lowest = chains.floor(self.sizes)
+        self.lost = len(self.sizes) * self.K * chains.TINY
+        self.start_row, self.period, self.masks = chains.reachable_table(
+            [(s, p[1]) for s, p in zip(starts, params)])                # (G, rows, K)
+        self.full = self.masks.all(axis=(0, 2))                            # (rows,)
+        if self.exact:
+            self.log_trans = [_GroupLogTransitions(A) for A in self.transmats]
+            with np.errstate(divide='ignore'):
+                self.log_entry = np.log(self.entry)
+        self.clear()
+
+    def clear(self):
+        """Forget every filter."""
+        self.alpha = np.empty((self.G, 0, self.K))   # scaled, or log-space when exact
         self.log_p = np.empty((self.G, 0))
+        self.log_E = np.empty((self.G, 0))
+
+    def open_filter(self):
+        """Append a filter that has seen no frame yet."""
+        self.alpha = np.concatenate([self.alpha, np.zeros((self.G, 1, self.K))], axis=1)
+        self.log_p = np.concatenate([self.log_p, np.zeros((self.G, 1))], axis=1)
+        self.log_E = np.concatenate([self.log_E, np.full((self.G, 1), -np.inf)], axis=1)
+
+    def keep(self, which):
+        """Keep only the filters selected by the (S,) bool `which`."""
+        self.alpha, self.log_p, self.log_E = (self.alpha[:, which], self.log_p[:, which],
+                                              self.log_E[:, which])
 
     def log_densities(self, y):
         """(G, K) log N(y; state mean, state covariance) for one frame y (D,)."""
@@ -54,28 +107,48 @@ class _Group:
             x = x.reshape(G, S, n, -1).transpose(0, 1, 3, 2) @ A[:, None]
         return x.reshape(G, S, -1)
 
-    def update(self, y, opened):
-        """One frame for every filter; `opened`: the last filter was just opened (no frame yet)."""
+    def log_step(self, la):
+        """Advance (G, S, K) log-space filters through each model's own transitions."""
+        G, S = la.shape[:2]
+        x = la
+        for n, t in zip(self.sizes, self.log_trans):
+            x = t.contract_group(x.reshape(G, S, n, -1)).transpose(0, 1, 3, 2)
+        return x.reshape(G, S, -1)
+
+    def update(self, y, opened, frames):
+        """
+        One frame for every filter; `opened`: the last filter was just opened (no frame yet).
+
+        frames: (S,) frames each filter has seen before this one (selects reachable states).
+        """
         log_b = self.log_densities(y)
+        stepper, entry = ((self.log_step, self.log_entry) if self.exact
+                          else (self.step, self.entry))
         if opened:
             pred = np.empty_like(self.alpha)
             if pred.shape[1] > 1:
-                pred[:, :-1] = self.step(self.alpha[:, :-1])
-            pred[:, -1] = self.entry
+                pred[:, :-1] = stepper(self.alpha[:, :-1])
+            pred[:, -1] = entry
         else:
-            pred = self.step(self.alpha)
-        peak = log_b.max(axis=1)
-        a = pred * np.exp(log_b - peak[:, None])[:, None, :]
-        c = a.sum(axis=2)
-        shift = peak[:, None]
-        if not c.min() > chains.TINY:
-            shift = np.repeat(shift, c.shape[1], axis=1)
-            for g, s in zip(*np.nonzero(~(c > chains.TINY))):
-                bi, shift[g, s] = chains._rescaled(pred[g, s], log_b[g])
-                a[g, s] = pred[g, s] * bi
-                c[g, s] = a[g, s].sum()
-        self.alpha = a / c[..., None]
-        self.log_p = self.log_p + np.log(c) + shift
+            pred = stepper(self.alpha)
+        if self.exact:
+            la = pred + log_b[:, None, :]
+            norm = logsumexp(la, axis=2)
+            self.alpha = la - norm[..., None]
+            self.log_p = self.log_p + norm
+            return
+        rows = chains.table_rows(frames, self.start_row, self.period)
+        if self.full[rows].all():     # every state reachable (e.g. any window after its start)
+            masks = None
+            peak = log_b.max(axis=1)[:, None]                                # (G, 1)
+        else:
+            masks = self.masks[:, rows]
+            peak = chains.reachable_peak(log_b[:, None, :], masks)          # (G, S)
+        self.alpha, log_c, shift, log_r, log_delta = chains.scaled_update(
+            pred, log_b[:, None, :], peak, masks, self.lowest, self.lost, precise=False,
+            flush=False)
+        self.log_E = chains.grow_bound(self.log_E, log_r, log_delta)
+        self.log_p = self.log_p + log_c + shift
 
 
 class BankScorer:
@@ -87,7 +160,7 @@ class BankScorer:
     state (uniform per chain), cost per frame independent of L.
     """
 
-    def __init__(self, models, window=None, n_filters=4):
+    def __init__(self, models, window=None, n_filters=4, exact=False):
         self.models = list(models)
         if not self.models:
             raise ValueError('models is empty: a bank needs at least one model')
@@ -96,36 +169,39 @@ class BankScorer:
             raise ValueError(f'window must be >= 1 frame, got {window}')
         self.n_filters = 1 if self.window is None else int(max(1, min(n_filters, self.window)))
         self.stride = None if self.window is None else max(1, self.window // self.n_filters)
+        self.exact = bool(exact)
         keys = {}
         for i, m in enumerate(self.models):
             key = (type(m).__name__, tuple(len(p) for p in m.chain_parameters()[0]))
             keys.setdefault(key, []).append(i)
         entry = 'start' if self.window is None else 'uniform'
-        self._groups = [(idx, _Group([self.models[i] for i in idx], entry))
+        self._groups = [(idx, _Group([self.models[i] for i in idx], entry, self.exact))
                         for idx in keys.values()]
         self.reset()
 
     def reset(self):
         """Forget the stream: the next frame opens a new segment / window."""
         for _, g in self._groups:
-            g.alpha = np.empty((g.G, 0, g.K))
-            g.log_p = np.empty((g.G, 0))
+            g.clear()
         self._frames = np.empty(0, dtype=int)
         self._seen = 0
+        self.gaps = np.zeros(len(self.models))
 
     def update(self, y):
-        """Add one frame y (D,); return (log P per model (n_models,), frames scored)."""
+        """
+        Add one frame y (D,); return (log P per model (n_models,), frames scored).
+
+        Afterwards ``gaps`` (n_models,) holds how far below the exact value each may be.
+        """
         y = np.asarray(y, dtype=float)
         opening = (self._seen == 0 if self.window is None else self._seen % self.stride == 0)
         if opening:
             self._frames = np.append(self._frames, 0)
             for _, g in self._groups:
-                g.alpha = np.concatenate([g.alpha, np.zeros((g.G, 1, g.K))], axis=1)
-                g.log_p = np.concatenate([g.log_p, np.zeros((g.G, 1))], axis=1)
+                g.open_filter()
         # A filter is opened at the end of the stack, so only the last one can be fresh.
-        out = np.empty(len(self.models))
-        for idx, g in self._groups:
-            g.update(y, opening)
+        for _, g in self._groups:
+            g.update(y, opening, self._frames)
         self._frames += 1
         self._seen += 1
         if self.window is not None:
@@ -133,7 +209,14 @@ class BankScorer:
             if not keep.all():
                 self._frames = self._frames[keep]
                 for _, g in self._groups:
-                    g.alpha, g.log_p = g.alpha[:, keep], g.log_p[:, keep]
+                    g.keep(keep)
+        out = np.empty(len(self.models))
         for idx, g in self._groups:
             out[idx] = g.log_p[:, 0]
+            self.gaps[idx] = np.logaddexp(0.0, g.log_E[:, 0]) if not self.exact else 0.0
         return out, int(self._frames[0])
+
+    @property
+    def certified(self):
+        """(n_models,) bool: the last values are exact to rounding (gap <= eps)."""
+        return self.gaps <= chains.EPS

@@ -48,34 +48,73 @@ def floor(sizes):
     return len(sizes) * float(np.prod(sizes)) * TINY / EPS
 
 
-def scaled_update(pred, log_b, peak, reachable, lowest, lost):
+def _precise_delta(pred, log_b, shift, drop, lost, log_c):
+    """log of sum over `drop` of (pred + lost) exp(log b - shift), relative to c (per row)."""
+    with np.errstate(divide='ignore', invalid='ignore'):
+        bound = np.where(drop, np.log(pred + lost) + log_b - shift[..., None], -np.inf)
+        top = bound.max(axis=-1)
+        ref = np.maximum(top, -1e300)
+        log_delta = ref + np.log(np.exp(bound - ref[..., None]).sum(axis=-1)) - log_c
+    return np.where(top > -np.inf, log_delta, -np.inf)
+
+
+def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flush=True):
     """
     One certified scaled filtering step on (..., K) predictions, vectorised over the rest.
 
-    Return (alpha, log c, log delta): the normalised kept values, the log normaliser and the
-    log of the bound on the mass dropped now, relative to c (module docstring). lost: M K tiny.
+    Return (alpha, log c, shift, log r, log delta): the normalised kept values, the log
+    normaliser, the emission shift used (log P grows by log c + shift), log(c_t / max b_t over
+    the reachable states) (E_{t-1} is divided by it) and the log of the bound on the mass
+    dropped now, relative to c (module docstring). lost: M K tiny. precise=False bounds each
+    dropped entry by FLOOR + tiny + lost (cheaper, looser) instead of by (pred + lost)
+    exp(log b - shift) in log space. reachable=None: every state is reachable. flush=False
+    keeps the dropped entries' partial values (a filter that is never smoothed needs no
+    zeros; the bound counts their whole value as missing all the same). A row whose every entry would drop is
+    rescaled by the best state it still holds (pred >= FLOOR) instead: the reachable states
+    that then exceed b = 1 are capped and their deficit enters delta.
     """
-    a = pred * np.exp(np.minimum(log_b - peak[..., None], 0.0))
+    # peak may be (..., 1): one shift for every filter of a row, one exp per model.
+    b = np.exp(np.minimum(log_b - np.asarray(peak)[..., None], 0.0))
+    shift = np.array(np.broadcast_to(peak, pred.shape[:-1]), dtype=float)
+    a = pred * b
     low = a < lowest
-    a[low] = 0.0
+    drop = low if reachable is None else low & reachable
+    if not precise:
+        held = np.count_nonzero(drop, axis=-1) * (lowest * (1.0 + 4.0 * EPS) + TINY + 1.01 * lost)
+    if flush:
+        np.putmask(a, low, 0.0)
     c = a.sum(axis=-1)
-    with np.errstate(divide='ignore'):
+    dead = ~(c > 0.0)
+    if dead.any():
+        log_b = np.broadcast_to(log_b, pred.shape)
+        reachable = True if reachable is None else reachable
+        shift[dead] = np.where(pred[dead] >= lowest, log_b[dead], -np.inf).max(axis=-1)
+        redo = pred[dead] * np.exp(np.minimum(log_b[dead] - shift[dead][:, None], 0.0))
+        low[dead] = redo < lowest
+        redo[low[dead]] = 0.0
+        a[dead] = redo
+        c[dead] = redo.sum(axis=-1)
+        drop = drop | ((low | (log_b > shift[..., None])) & reachable & dead[..., None])
+    with np.errstate(divide='ignore', invalid='ignore'):
         log_c = np.log(c)
-    alpha = a / np.where(c > 0.0, c, 1.0)[..., None]
-    drop = low & reachable
-    if not drop.any():
-        return alpha, log_c, np.full(log_c.shape, -np.inf)
-    with np.errstate(divide='ignore'):
-        bound = np.where(drop, np.log(pred + lost) + log_b - peak[..., None], -np.inf)
-    top = bound.max(axis=-1)
-    shift = np.maximum(top, -1e300)
-    log_delta = shift + np.log(np.exp(bound - shift[..., None]).sum(axis=-1)) - log_c
-    return alpha, log_c, np.where(top > -np.inf, log_delta, -np.inf)
+        alpha = a / np.where(c > 0.0, c, 1.0)[..., None]
+        log_r = log_c - (peak - shift)
+        if not drop.any():
+            return alpha, log_c, shift, log_r, np.full(log_c.shape, -np.inf)
+        if precise:
+            log_b = np.broadcast_to(log_b, pred.shape)
+            return alpha, log_c, shift, log_r, _precise_delta(pred, log_b, shift, drop, lost,
+                                                              log_c)
+        log_delta = np.log(held) - log_c
+    if dead.any():
+        log_delta[dead] = _precise_delta(pred[dead], log_b[dead], shift[dead], drop[dead],
+                                         lost, log_c[dead])
+    return alpha, log_c, shift, log_r, log_delta
 
 
-def grow_bound(log_E, log_c, log_delta):
-    """Return log E_t = log(delta_t + E_{t-1} / c_t) (module docstring)."""
-    return np.logaddexp(log_delta, log_E - log_c)
+def grow_bound(log_E, log_r, log_delta):
+    """Return log E_t = log(delta_t + E_{t-1} / r_t), r_t = c_t / max b_t (module docstring)."""
+    return np.logaddexp(log_delta, log_E - log_r)
 
 
 def step(a, transmats, sizes):
@@ -186,10 +225,29 @@ class Reachability:
         return out
 
 
-def reachability(startprobs, transmats, n_frames=None):
-    """Return a callable t -> (K,) bool of the joint states reachable at frame t."""
-    reach = Reachability(startprobs, transmats)
-    return lambda t: reach.masks(t, t + 1)[0]
+def reachable_table(models_chains):
+    """
+    Reachable joint states of several models at every frame, as one periodic table.
+
+    models_chains: list of (startprobs, transmats). Returns (start, period, masks) with masks
+    (n_models, start + period, K) bool; frame t reads row t if t < start + period, else row
+    start + (t - start) % period (see table_rows).
+    """
+    reaches = [Reachability(sp, tm) for sp, tm in models_chains]
+    for r in reaches:
+        for c in r._chains:
+            while c.cycle is None:
+                c._grow(len(c.sets) + 1)
+    cycles = [c.cycle for r in reaches for c in r._chains]
+    start = max(first for first, _ in cycles)
+    period = int(np.lcm.reduce([p for _, p in cycles]))
+    return start, period, np.stack([r.masks(0, start + period) for r in reaches])
+
+
+def table_rows(frames, start, period):
+    """Row of reachable_table's masks that holds each frame number in `frames`."""
+    frames = np.asarray(frames)
+    return np.where(frames < start, frames, start + (frames - start) % period)
 
 
 class Posteriors:
@@ -274,11 +332,11 @@ def forward_backward(log_bs, startprobs, transmats):
             if t:
                 pred = step(alpha[t - 1], transmats, sizes)
             preds[t] = pred
-            alpha[t], lc, log_delta = scaled_update(pred, log_b[t], peak[t], masks[t], lowest,
-                                                    lost)
+            alpha[t], lc, shift, log_r, log_delta = scaled_update(pred, log_b[t], peak[t],
+                                                                  masks[t], lowest, lost)
             live = t < lengths
-            log_c[t] = np.where(live, lc, 0.0)
-            log_E = np.where(live, grow_bound(log_E, lc, log_delta), log_E)
+            log_c[t] = np.where(live, lc + shift, 0.0)
+            log_E = np.where(live, grow_bound(log_E, log_r, log_delta), log_E)
             certified &= ~(log_E > LOG_EPS)
             if not certified.any():
                 break      # every sequence goes to log space: the scaled pass is not needed
@@ -303,7 +361,7 @@ def forward_backward(log_bs, startprobs, transmats):
             out[i] = Posteriors.from_log_space(arr, transmats, sizes)
     for i in np.flatnonzero(certified):
         n = lengths[i]
-        log_p = np.sum(log_c[:n, i]) + np.sum(peak[:n, i])
+        log_p = np.sum(log_c[:n, i])
         out[i] = Posteriors(gamma[:n, i], log_p, transmats, sizes, alpha=alpha[:n, i],
                             ratio=ratio[:n, i])
     return out
@@ -360,13 +418,13 @@ def log_likelihood(log_b_chunks, startprobs, transmats, exact_chunks=None):
             for t in range(n):
                 pred = (joint_startprob(startprobs)[None] if alpha is None
                         else step(alpha, transmats, sizes))
-                alpha, log_c, log_delta = scaled_update(pred, log_b[t:t + 1], peak[t:t + 1],
-                                                        masks[t], lowest, lost)
-                log_E = grow_bound(log_E, log_c[0], log_delta[0])
+                alpha, log_c, shift, log_r, log_delta = scaled_update(
+                    pred, log_b[t:t + 1], peak[t:t + 1], masks[t], lowest, lost)
+                log_E = grow_bound(log_E, log_r[0], log_delta[0])
                 if not log_E <= LOG_EPS:
                     chunks = log_b_chunks if exact_chunks is None else exact_chunks()
                     return logspace.log_likelihood(chunks, startprobs, transmats)
-                total += log_c[0] + peak[t]
+                total += log_c[0] + shift[0]
             offset += n
     return float(total)
 
