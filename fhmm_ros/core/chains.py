@@ -49,7 +49,7 @@ def floor(sizes):
 
 
 def _precise_delta(pred, log_b, shift, drop, lost, log_c):
-    """log of sum over `drop` of (pred + lost) exp(log b - shift), relative to c (per row)."""
+    """Return log sum over `drop` of (pred + lost) exp(log b - shift) / c, per row."""
     with np.errstate(divide='ignore', invalid='ignore'):
         bound = np.where(drop, np.log(pred + lost) + log_b - shift[..., None], -np.inf)
         top = bound.max(axis=-1)
@@ -80,7 +80,8 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     low = a < lowest
     drop = low if reachable is None else low & reachable
     if not precise:
-        held = np.count_nonzero(drop, axis=-1) * (lowest * (1.0 + 4.0 * EPS) + TINY + 1.01 * lost)
+        per_drop = lowest * (1.0 + 4.0 * EPS) + TINY + 1.01 * lost
+        held = np.count_nonzero(drop, axis=-1) * per_drop
     if flush:
         np.putmask(a, low, 0.0)
     c = a.sum(axis=-1)
