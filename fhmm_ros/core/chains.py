@@ -69,9 +69,9 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     dropped entry by FLOOR + tiny + lost (cheaper, looser) instead of by (pred + lost)
     exp(log b - shift) in log space. reachable=None: every state is reachable. flush=False
     keeps the dropped entries' partial values (a filter that is never smoothed needs no
-    zeros; the bound counts their whole value as missing all the same). A row whose every entry would drop is
-    rescaled by the best state it still holds (pred >= FLOOR) instead: the reachable states
-    that then exceed b = 1 are capped and their deficit enters delta.
+    zeros; the bound counts their whole value as missing all the same). A row whose every
+    entry would drop is rescaled by the best state it still holds (pred >= FLOOR) instead:
+    the reachable states that then exceed b = 1 are capped and their deficit enters delta.
     """
     # peak may be (..., 1): one shift for every filter of a row, one exp per model.
     b = np.exp(np.minimum(log_b - np.asarray(peak)[..., None], 0.0))
