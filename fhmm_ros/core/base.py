@@ -2,9 +2,12 @@
 Shared EM machinery: the fit loop, convergence monitoring and the public API shape.
 
 Subclasses provide _init_params, _do_estep (accumulate sufficient statistics and the
-log-likelihood) and _do_mstep (turn statistics into parameters), as in hmmlearn.
+log-likelihood) and _do_mstep (turn statistics into parameters), as in hmmlearn: fit() runs
+n_iter iterations of E-step then M-step, records the objective of the parameters each E-step
+saw, and stops early when the gain falls below tol.
 """
 import sys
+import warnings
 
 from fhmm_ros.core import _checks, chains
 from fhmm_ros.core.topology import check_topology
@@ -22,6 +25,15 @@ def check_random_state(random_state):
     return np.random.default_rng(random_state)
 
 
+class ConvergenceWarning(UserWarning):
+    """EM's objective decreased between iterations by more than rounding explains."""
+
+
+# A decrease larger than this fraction of the objective's magnitude (at least 1 nat's worth)
+# is more than the rounding of a sum over many frames: sqrt(eps), as hmmlearn allows.
+DECREASE_TOL = float(np.sqrt(np.finfo(float).eps))
+
+
 class ConvergenceMonitor:
     """Record the log-likelihood (or bound) per EM iteration and decide when to stop."""
 
@@ -37,8 +49,12 @@ class ConvergenceMonitor:
         return len(self.history)
 
     def report(self, value):
-        """Add one iteration's value; print it with the gain when verbose."""
+        """Add one iteration's value; print it with the gain when verbose; warn if it fell."""
         gain = value - self.history[-1] if self.history else float('nan')
+        if self.history and gain < -DECREASE_TOL * max(1.0, abs(self.history[-1])):
+            warnings.warn(f'EM objective decreased at iteration {self.iter + 1}: '
+                          f'{self.history[-1]:.6f} -> {value:.6f} ({gain:+.3g})',
+                          ConvergenceWarning, stacklevel=3)
         self.history.append(float(value))
         if self.verbose:
             print(f'{self.iter:>6d} {value:>18.6f} {gain:>+14.6f}', file=sys.stderr)
@@ -90,6 +106,9 @@ class BaseChainModel:
 
     def _do_estep(self, sequences):
         raise NotImplementedError
+
+    def _reset_fit_state(self):
+        """Forget whatever a previous fit() left for the E-step (e.g. warm starts)."""
 
     def _do_mstep(self, stats):
         raise NotImplementedError
@@ -144,8 +163,12 @@ class BaseChainModel:
         """
         Estimate parameters by EM from a list of (T_i, D) arrays (lengths may differ).
 
-        callback(monitor), if given, is called after each E-step with the ConvergenceMonitor
-        (its history so far), e.g. to report progress.
+        As hmmlearn: up to n_iter iterations, each an E-step, an M-step and a report of the
+        objective the E-step computed (for the parameters before that M-step), stopping when
+        the gain falls below tol; n_iter = 1 updates the parameters once. Nothing carries over
+        from a previous fit(): the same data and random_state give the same history.
+        callback(monitor), if given, is called after each iteration with the
+        ConvergenceMonitor (its history so far), e.g. to report progress.
         """
         check_topology(self.topology)
         if not self.min_covar > 0:
@@ -155,17 +178,18 @@ class BaseChainModel:
         sequences = _checks.as_sequences(sequences, min_frames=self._min_frames())
         n_features = {X.shape[1] for X in sequences}
         rng = check_random_state(self.random_state)
+        self._reset_fit_state()
         self._init_params(sequences, rng)
         self._validated()
         self.monitor_ = ConvergenceMonitor(self.tol, int(self.n_iter), self.verbose)
         while self.monitor_.iter < self.monitor_.n_iter:
             stats, log_prob = self._do_estep(sequences)
+            self._do_mstep(stats)
             self.monitor_.report(log_prob)
             if callback is not None:
                 callback(self.monitor_)
             if self.monitor_.converged:
                 break
-            self._do_mstep(stats)
         assert len(n_features) == 1
         return self
 

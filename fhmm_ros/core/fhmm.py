@@ -99,10 +99,18 @@ class FactorialHMM(BaseChainModel):
 
     @property
     def n_params(self):
-        """Free parameters: transitions, start probabilities, means and the diagonal C."""
+        """
+        Free parameters given the topology's structural zeros and identifiability.
+
+        Per chain: topo.free_chain_parameters (start and transition entries that may vary);
+        means: sum_m N_m D minus the (M - 1) D offsets that move between chains without
+        changing any joint mean (add c to every state of one chain, subtract it from
+        another); the shared diagonal C: D.
+        """
         sizes = self._chain_sizes()
         D = self.n_features or 0
-        return int(sum(n * (n - 1) + (n - 1) + n * D for n in sizes) + D)
+        chains_free = sum(topo.free_chain_parameters(n, self.topology) for n in sizes)
+        return int(chains_free + (sum(sizes) - (len(sizes) - 1)) * D + D)
 
     def _chain_means(self):
         return [np.array(W, dtype=float) for W in self._means]
@@ -143,6 +151,9 @@ class FactorialHMM(BaseChainModel):
         return mean + np.sqrt(np.asarray(self.covars_, float)) * rng.standard_normal(mean.shape)
 
     # -- EM ----------------------------------------------------------------------------------
+    def _reset_fit_state(self):
+        self._warm_marginals = None   # structured E-steps warm-start within one fit() only
+
     def _do_estep(self, sequences):
         """Accumulate sum <S S'>, sum <S> y', sum y^2, two-slice and first-frame counts."""
         if self.inference not in INFERENCE:

@@ -60,10 +60,10 @@ class GaussianHMM(BaseChainModel):
 
     @property
     def n_params(self):
-        """Free parameters: transitions, start probabilities, means and per-state variances."""
+        """Free parameters: start and transition entries the topology lets vary, means, C."""
         N = self._chain_sizes()[0]
         D = self.n_features or 0
-        return int(N * (N - 1) + (N - 1) + 2 * N * D)
+        return int(topo.free_chain_parameters(N, self.topology) + 2 * N * D)
 
     def _chain_means(self):
         return [np.array(self._means, dtype=float)]

@@ -36,6 +36,17 @@ def start_mask(n_states, topology):
     return mask
 
 
+def free_chain_parameters(n_states, topology):
+    """
+    Start and transition probabilities of one chain that may vary: (allowed - 1) per row.
+
+    Each distribution sums to one; left-to-right fixes the start in state 0 (no free start
+    parameter) and has rows of at most BAKIS_MAX_JUMP + 1 entries, the last state absorbing.
+    """
+    rows = transition_mask(n_states, topology).sum(axis=1)
+    return int(np.sum(rows - 1) + start_mask(n_states, topology).sum() - 1)
+
+
 def min_frames(n_states, topology):
     """Frames a training sequence needs so that every state can own at least one frame."""
     return int(n_states) if topology == 'left-to-right' else 1

@@ -42,9 +42,10 @@ def expected_log_emission(X, chain_means, covars, marginals):
 class StructuredPosteriors:
     """Variational posteriors of one sequence under Q and its free energy (bound on log P(Y))."""
 
-    def __init__(self, marginals, chain_posteriors, bound, bound_history):
+    def __init__(self, marginals, chain_posteriors, bound, bound_history, log_hs=None):
         self.marginals = marginals
         self.chain_posteriors = chain_posteriors
+        self.log_hs = log_hs   # (T, N_m) log h^(m) that define each Q_m (eqs. 12a/b)
         self.bound = float(bound)
         self.bound_history = bound_history
 
@@ -111,5 +112,5 @@ def structured_posteriors(sequences, startprobs, transmats, chain_means, covars,
         if total - previous < tol * n_frames:
             break
         previous = total
-    return [StructuredPosteriors(marginals[i], chain_posts[i], histories[i][-1], histories[i])
-            for i in range(len(sequences))]
+    return [StructuredPosteriors(marginals[i], chain_posts[i], histories[i][-1], histories[i],
+                                 log_hs[i]) for i in range(len(sequences))]
