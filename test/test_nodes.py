@@ -239,9 +239,9 @@ def test_diagnostics_report_counts_and_latency(recognizer):
 def test_unstamped_messages_are_timed_on_receipt(recognizer):
     node, probe = recognizer
     probe.wait_for(lambda: probe.pub.get_subscription_count() > 0)
-    for y in motion('squat1Reps')[:5]:
+    for k, y in enumerate(motion('squat1Reps')[:5]):
         probe.pub.publish(joint_state(LIB.joint_names, y))
-        probe.wait_for(lambda: False, timeout=0.04)
+        assert probe.wait_for(lambda: node.stats.received == k + 1)   # received one by one
     assert node.stats.accepted == 5 and node.stats.rejected == 0
 
 
@@ -274,7 +274,7 @@ def test_unknown_empty_or_huge_commands_publish_nothing(generator, label):
     probe.wait_for(lambda: probe.command.get_subscription_count() > 0)
     probe.command.publish(String(data=label))
     assert probe.wait_for(lambda: node.stats.rejected == 1)
-    probe.wait_for(lambda: False, timeout=0.3)
+    assert node.stats.published == 0      # a performed command publishes in the same callback
     assert not probe.trajectories
 
 
@@ -290,10 +290,12 @@ def test_imitate_performs_a_newly_recognised_motion_once(generator):
     probe.wait_for(lambda: probe.recognized.get_subscription_count() > 0)
     for label in ['unknown', 'kickLFront1Reps', 'kickLFront1Reps', 'kickLFront1Reps']:
         probe.recognized.publish(String(data=label))
-        probe.wait_for(lambda: False, timeout=0.05)
     assert probe.wait_for(lambda: len(probe.trajectories) == 1)
-    probe.wait_for(lambda: False, timeout=0.3)
-    assert len(probe.trajectories) == 1
+    # A final 'unknown' (ignored) marks the end: labels are handled in order on a reliable
+    # topic, so once the generator has recorded it every repeat before it has been handled.
+    probe.recognized.publish(String(data='unknown'))
+    assert probe.wait_for(lambda: node._previous_label == 'unknown')
+    assert node.stats.published == 1 and len(probe.trajectories) == 1
     assert node.imitations == 1
 
 
@@ -301,8 +303,8 @@ def test_without_imitate_recognised_labels_are_ignored(generator):
     node, probe = generator
     probe.wait_for(lambda: probe.recognized.get_subscription_count() > 0)
     probe.recognized.publish(String(data='squat1Reps'))
-    probe.wait_for(lambda: False, timeout=0.3)
-    assert not probe.trajectories
+    assert probe.wait_for(lambda: node._previous_label == 'squat1Reps')   # handled, and ...
+    assert node.stats.published == 0 and not probe.trajectories          # ... not performed
 
 
 @pytest.mark.parametrize('recognizer', [{'publish_rate_hz': 0.0}], indirect=True)

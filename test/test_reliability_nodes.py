@@ -144,13 +144,14 @@ def test_a_burst_over_dds_is_counted_and_the_node_recovers(recognizer):
         probe.joints.publish(joint_state(NAMES, y, 100.0 + k * 1e-3))   # 1 kHz of stamps
         if k % 20 == 0:
             probe.executor.spin_once(timeout_sec=0)
-    probe.wait_for(lambda: False, timeout=0.5)
+    # Best effort: how many arrive is unknown, so wait until the node's own report agrees with
+    # its live count (compared in this thread, no spinning in between), not for a fixed time.
+    assert probe.wait_for(lambda: node.stats.received >= 100 and probe.diagnostic(
+        '/recognizer').get('messages_received') == str(node.stats.received), timeout=30.0)
     received = node.stats.received
     assert 100 <= received <= sent   # best effort, keep last 100: a burst overflows the queue
     assert node.stats.accepted + node.stats.reasons['non_finite'] == received
     assert node.stats.reasons['internal_error'] == 0
-    assert probe.wait_for(lambda: probe.diagnostic('/recognizer').get('messages_received') ==
-                          str(received))
     values = probe.diagnostic('/recognizer')
     assert values['rejected.non_finite'] == str(node.stats.reasons['non_finite'])
     assert values['messages_accepted'] == str(node.stats.accepted)
@@ -217,6 +218,13 @@ def test_refused_commands_are_counted_by_reason_and_performed_ones_are_trimmed(g
     assert values['trajectories_published'] == '1'
 
 
+def same_points(msg, expected):
+    """Tell whether two JointTrajectory messages carry the same positions at the same times."""
+    return len(msg.points) == len(expected.points) and all(
+        list(a.positions) == list(b.positions) and a.time_from_start == b.time_from_start
+        for a, b in zip(msg.points, expected.points))
+
+
 def test_a_burst_of_commands_ends_with_the_last_one_performed(generator):
     node, probe = generator
     labels = LIB.labels * 5
@@ -224,9 +232,11 @@ def test_a_burst_of_commands_ends_with_the_last_one_performed(generator):
         probe.command.publish(String(data=label))
         probe.executor.spin_once(timeout_sec=0.005)
     last = node.trajectories[labels[-1]][1]
-    assert probe.wait_for(lambda: probe.trajectories and
-                          len(probe.trajectories[-1].points) == len(last.points))
-    probe.wait_for(lambda: False, timeout=0.3)
+    # Wait for exactly the newest command's trajectory (point counts alone can match another
+    # motion's). Commands are handled in order and the newest is never dropped, so once it is
+    # the last one received every assertion below holds in any later state too.
+    assert probe.wait_for(lambda: probe.trajectories and same_points(probe.trajectories[-1],
+                                                                     last), timeout=30.0)
     assert performed(probe, probe.trajectories[-1]) == labels[-1]   # the newest always
     assert 10 <= node.stats.received <= len(labels)      # keep last 10: a burst may lose old ones
     assert node.stats.published == node.stats.received and node.stats.rejected == 0
@@ -240,7 +250,10 @@ def test_a_command_during_an_imitation_is_performed_and_imitation_waits(generato
     probe.command.publish(String(data='grabHighR'))          # a command always goes through
     assert probe.wait_for(lambda: len(probe.trajectories) == 2)
     probe.recognized.publish(String(data='kickLFront1Reps'))  # imitation still busy: ignored
-    probe.wait_for(lambda: False, timeout=0.3)
+    # Wait until the generator has handled that label (it records it), then nothing more may
+    # have been published: a performed label is published inside the same callback.
+    assert probe.wait_for(lambda: node._previous_label == 'kickLFront1Reps')
+    assert node.stats.published == 2
     assert [performed(probe, m) for m in probe.trajectories] == ['squat1Reps', 'grabHighR']
     assert node.imitations == 1
 
