@@ -3,10 +3,20 @@ Seconds per EM iteration: FactorialHMM (2 x 15, D=20) vs hmmlearn on the flatten
 
 Both start from the same parameters (hmmlearn gets the 225-state Kronecker product of the
 FHMM), so their first E-step log-likelihoods must agree; the ratio is measured in this run.
-Usage: python bench/em_speed.py [--iterations 5]
+With --baseline TREE (another checkout, e.g. /work/main) the FHMM timings are repeated in a
+subprocess importing fhmm_ros from TREE, on the same data and start, alternating with this
+tree, and printed as before/after ratios (best of --repeats), for the default start and for
+a tight one (every variance at the 1e-3 floor: most sequences need the log-space path).
+Usage: python bench/em_speed.py [--iterations 5] [--baseline /work/main] [--repeats 2]
 """
 import argparse
+import json
 import logging
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
 import time
 import warnings
 
@@ -61,9 +71,49 @@ def time_structured(rng, n_iter):
     return time.perf_counter() - t0, model.monitor_.history
 
 
+def fhmm_seconds(npz, n_iter):
+    """Seconds per EM iteration of FactorialHMM 2x15 from the start saved in npz."""
+    z = np.load(npz)
+    start = FactorialHMM(n_chains=2, n_states=15)
+    start.startprob_, start.transmat_ = z['pi'], z['A']
+    start.means_, start.covars_ = z['W'], z['C']
+    X = [z[f'x{i}'] for i in range(int(z['n']))]
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')
+        sec, hist = time_fhmm(X, start, n_iter)
+    return sec, hist[0]
+
+
+def compare_trees(baseline, X, starts, n_iter, repeats):
+    """Best-of-repeats seconds per iteration in `baseline` (subprocess) and in this tree."""
+    here = pathlib.Path(__file__).resolve().parent
+    rows = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, start in starts.items():
+            npz = str(pathlib.Path(tmp) / f'{name}.npz')
+            np.savez(npz, pi=start.startprob_, A=start.transmat_, W=start.means_,
+                     C=start.covars_, n=len(X), **{f'x{i}': x for i, x in enumerate(X)})
+            code = (f'import json, sys\nsys.path.insert(0, {str(here)!r})\n'
+                    'from em_speed import fhmm_seconds\n'
+                    f'print(json.dumps(fhmm_seconds({npz!r}, {n_iter})))\n')
+            before, after = [], []
+            for _ in range(repeats):
+                out = subprocess.run([sys.executable, '-c', code], check=True, text=True,
+                                     capture_output=True, cwd=str(baseline),
+                                     env=dict(os.environ, PYTHONPATH=str(baseline)))
+                before.append(json.loads(out.stdout.strip().splitlines()[-1]))
+                after.append(fhmm_seconds(npz, n_iter))
+            rows[name] = (min(b[0] for b in before), min(a[0] for a in after),
+                          before[0][1], after[0][1])
+    return rows
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--iterations', type=int, default=5)
+    parser.add_argument('--baseline', default=None,
+                        help='another checkout (e.g. /work/main) to time the FHMM EM of')
+    parser.add_argument('--repeats', type=int, default=2)
     args = parser.parse_args(argv)
     logging.getLogger('hmmlearn').setLevel(logging.ERROR)
     rng = np.random.default_rng(0)
@@ -83,6 +133,17 @@ def main(argv=None):
     print('its timing is unaffected. fhmm_ros keeps such rows (see core/mstep.py).')
     print(f'first-iteration log-likelihood difference (same parameters): '
           f'{abs(rows[0][2][0] - rows[1][2][0]):.2e}')
+    if args.baseline:
+        tight = FactorialHMM(n_chains=2, n_states=15, n_iter=0, random_state=0).fit(X)
+        tight.covars_ = np.full_like(tight.covars_, 1e-3)
+        rows = compare_trees(args.baseline, X, {'default start': start, 'tight start': tight},
+                             args.iterations, args.repeats)
+        print(f'\nFactorialHMM 2x15 EM, s/iter, best of {args.repeats}: baseline '
+              f'{args.baseline} vs this tree')
+        print(f'{"start":<16} {"baseline":>9} {"this":>9} {"ratio":>7} {"LL1 baseline":>15} '
+              f'{"LL1 this":>15}')
+        for name, (b, a, lb, la) in rows.items():
+            print(f'{name:<16} {b:>9.4f} {a:>9.4f} {a / b:>6.2f}x {lb:>15.4f} {la:>15.4f}')
     seconds, hist = time_structured(rng, 20)
     print(f'\nstructured variational FactorialHMM 6x10, D=20, 5 x 200 frames: 20 iterations in '
           f'{seconds:.2f} s (bound {hist[0]:.1f} -> {hist[-1]:.1f})')

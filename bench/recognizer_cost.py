@@ -12,7 +12,7 @@ the same bank timings are taken in a subprocess that imports fhmm_ros from TREE,
 models and stream, in this run, and printed as a before/after ratio; the certified gaps of
 this version and the exact log-space bank (exact=True) are timed too.
 Usage: python bench/recognizer_cost.py [--frames 300] [--windows 30 60 120 240]
-    [--models default|random] [--baseline /work/main]
+    [--models default|random] [--baseline /work/main] [--repeats 3]
 """
 import argparse
 import json
@@ -122,6 +122,7 @@ def main(argv=None):
                         help='the default library and its motions, or random-walk models')
     parser.add_argument('--baseline', default=None,
                         help='another checkout (e.g. /work/main) to time the bank of, in this run')
+    parser.add_argument('--repeats', type=int, default=3, help='alternating runs (--baseline)')
     args = parser.parse_args(argv)
     n_frames = max(args.windows) + args.frames
     if args.models == 'default':
@@ -161,11 +162,18 @@ def main(argv=None):
     floor = arithmetic_floor(len(models), args.filters)
     print(f'\narithmetic floor (bare numpy products of one frame): {floor * 1e6:.0f} us')
     if args.baseline:
-        before = baseline_costs(args.baseline, models, stream, args.windows, args.frames,
-                                args.filters)
-        after = bank_costs(models, stream, args.windows, args.frames, args.filters)
-        exact = bank_costs(models, stream, args.windows, args.frames, args.filters, exact=True)
-        print(f'\nbank, us/frame: baseline {args.baseline} vs this tree (certified) vs exact=True')
+        runs = {'before': [], 'after': [], 'exact': []}
+        for _ in range(args.repeats):       # alternate the trees: the machine's load drifts
+            runs['before'].append(baseline_costs(args.baseline, models, stream, args.windows,
+                                                 args.frames, args.filters))
+            runs['after'].append(bank_costs(models, stream, args.windows, args.frames,
+                                            args.filters))
+            runs['exact'].append(bank_costs(models, stream, args.windows, args.frames,
+                                            args.filters, exact=True))
+        before, after, exact = ({k: min(r[k] for r in rs) for k in rs[0]}
+                                for rs in runs.values())
+        print(f'\nbank, us/frame, best of {args.repeats} alternating runs: baseline '
+              f'{args.baseline} vs this tree (certified) vs exact=True')
         print(f'{"mode":>8} {"baseline":>9} {"this":>9} {"ratio":>7} {"exact":>9} {"ratio":>7}')
         for key in before:
             print(f'{key:>8} {before[key]:>9.0f} {after[key]:>9.0f} '

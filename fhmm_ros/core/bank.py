@@ -137,13 +137,15 @@ class _Group:
             self.alpha = la - norm[..., None]
             self.log_p = self.log_p + norm
             return
-        rows = chains.table_rows(frames, self.start_row, self.period)
-        if self.full[rows].all():     # every state reachable (e.g. any window after its start)
+        settled = self.period == 1 and frames.min() >= self.start_row
+        rows = self.start_row if settled else chains.table_rows(frames, self.start_row,
+                                                                 self.period)
+        if np.all(self.full[rows]):   # every state reachable (e.g. any window after its start)
             masks = None
             peak = log_b.max(axis=1)[:, None]                                # (G, 1)
         else:
-            masks = self.masks[:, rows]
-            peak = chains.reachable_peak(log_b[:, None, :], masks)          # (G, S)
+            masks = self.masks[:, rows] if not settled else self.masks[:, rows][:, None, :]
+            peak = chains.reachable_peak(log_b[:, None, :], masks)          # (G, S or 1)
         self.alpha, log_c, shift, log_r, log_delta = chains.scaled_update(
             pred, log_b[:, None, :], peak, masks, self.lowest, self.lost, precise=False,
             flush=False)
@@ -185,13 +187,12 @@ class BankScorer:
             g.clear()
         self._frames = np.empty(0, dtype=int)
         self._seen = 0
-        self.gaps = np.zeros(len(self.models))
 
     def update(self, y):
         """
         Add one frame y (D,); return (log P per model (n_models,), frames scored).
 
-        Afterwards ``gaps`` (n_models,) holds how far below the exact value each may be.
+        Afterwards ``gaps`` (n_models,) tells how far below the exact value each may be.
         """
         y = np.asarray(y, dtype=float)
         opening = (self._seen == 0 if self.window is None else self._seen % self.stride == 0)
@@ -213,8 +214,16 @@ class BankScorer:
         out = np.empty(len(self.models))
         for idx, g in self._groups:
             out[idx] = g.log_p[:, 0]
-            self.gaps[idx] = np.logaddexp(0.0, g.log_E[:, 0]) if not self.exact else 0.0
         return out, int(self._frames[0])
+
+    @property
+    def gaps(self):
+        """(n_models,): how far below the exact log P each last value may be (0: exact)."""
+        out = np.zeros(len(self.models))
+        for idx, g in self._groups:
+            if g.log_E.shape[1] and not self.exact:
+                out[idx] = np.logaddexp(0.0, g.log_E[:, 0])
+        return out
 
     @property
     def certified(self):

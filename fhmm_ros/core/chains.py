@@ -35,6 +35,8 @@ K = prod_m N_m, never building the joint transition matrix (Ghahramani & Jordan 
 sec. 3.1).
 """
 
+import math
+
 from fhmm_ros.core import logspace
 import numpy as np
 
@@ -66,8 +68,8 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     normaliser, the emission shift used (log P grows by log c + shift), log(c_t / max b_t over
     the reachable states) (E_{t-1} is divided by it) and the log of the bound on the mass
     dropped now, relative to c (module docstring). lost: M K tiny. precise=False bounds each
-    dropped entry by FLOOR + tiny + lost (cheaper, looser) instead of by (pred + lost)
-    exp(log b - shift) in log space. reachable=None: every state is reachable. flush=False
+    row with a drop by K (FLOOR + tiny + lost) (cheaper, looser) instead of summing
+    (pred + lost) exp(log b - shift) over its dropped entries in log space. reachable=None: every state is reachable. flush=False
     keeps the dropped entries' partial values (a filter that is never smoothed needs no
     zeros; the bound counts their whole value as missing all the same). A row whose every
     entry would drop is rescaled by the best state it still holds (pred >= FLOOR) instead:
@@ -75,41 +77,48 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     """
     # peak may be (..., 1): one shift for every filter of a row, one exp per model.
     b = np.exp(np.minimum(log_b - np.asarray(peak)[..., None], 0.0))
-    shift = np.array(np.broadcast_to(peak, pred.shape[:-1]), dtype=float)
     a = pred * b
     low = a < lowest
     drop = low if reachable is None else low & reachable
     if not precise:
-        per_drop = lowest * (1.0 + 4.0 * EPS) + TINY + 1.01 * lost
-        held = np.count_nonzero(drop, axis=-1) * per_drop
+        # K entries at most, each below FLOOR + tiny + lost: a bound for any row with a drop.
+        held = a.shape[-1] * (lowest * (1.0 + 4.0 * EPS) + TINY + 1.01 * lost)
     if flush:
         np.putmask(a, low, 0.0)
     c = a.sum(axis=-1)
+    if c.min() > 0.0:            # the common case: no rescaling, shift = peak
+        log_c = np.log(c)
+        alpha = a * (1.0 / c)[..., None]
+        shift = np.broadcast_to(peak, c.shape)
+        if not drop.any():
+            return alpha, log_c, shift, log_c, np.full(c.shape, -np.inf)
+        if precise:
+            log_delta = _precise_delta(pred, np.broadcast_to(log_b, pred.shape), shift, drop,
+                                       lost, log_c)
+        else:
+            log_delta = math.log(held) - log_c
+        return alpha, log_c, shift, log_c, log_delta
     dead = ~(c > 0.0)
-    if dead.any():
-        log_b = np.broadcast_to(log_b, pred.shape)
-        reachable = True if reachable is None else reachable
-        shift[dead] = np.where(pred[dead] >= lowest, log_b[dead], -np.inf).max(axis=-1)
-        redo = pred[dead] * np.exp(np.minimum(log_b[dead] - shift[dead][:, None], 0.0))
-        low[dead] = redo < lowest
-        redo[low[dead]] = 0.0
-        a[dead] = redo
-        c[dead] = redo.sum(axis=-1)
-        drop = drop | ((low | (log_b > shift[..., None])) & reachable & dead[..., None])
+    log_b = np.broadcast_to(log_b, pred.shape)
+    reachable = True if reachable is None else reachable
+    shift = np.array(np.broadcast_to(peak, c.shape), dtype=float)
+    shift[dead] = np.where(pred[dead] >= lowest, log_b[dead], -np.inf).max(axis=-1)
+    redo = pred[dead] * np.exp(np.minimum(log_b[dead] - shift[dead][:, None], 0.0))
+    low[dead] = redo < lowest
+    redo[low[dead]] = 0.0
+    a[dead] = redo
+    c[dead] = redo.sum(axis=-1)
+    drop = drop | ((low | (log_b > shift[..., None])) & reachable & dead[..., None])
     with np.errstate(divide='ignore', invalid='ignore'):
         log_c = np.log(c)
         alpha = a / np.where(c > 0.0, c, 1.0)[..., None]
         log_r = log_c - (peak - shift)
-        if not drop.any():
-            return alpha, log_c, shift, log_r, np.full(log_c.shape, -np.inf)
         if precise:
-            log_b = np.broadcast_to(log_b, pred.shape)
-            return alpha, log_c, shift, log_r, _precise_delta(pred, log_b, shift, drop, lost,
-                                                              log_c)
-        log_delta = np.log(held) - log_c
-    if dead.any():
-        log_delta[dead] = _precise_delta(pred[dead], log_b[dead], shift[dead], drop[dead],
-                                         lost, log_c[dead])
+            log_delta = _precise_delta(pred, log_b, shift, drop, lost, log_c)
+        else:
+            log_delta = np.log(held) - log_c
+            log_delta[dead] = _precise_delta(pred[dead], log_b[dead], shift[dead], drop[dead],
+                                             lost, log_c[dead])
     return alpha, log_c, shift, log_r, log_delta
 
 

@@ -81,12 +81,14 @@ class _Filters:
         if np.any(~fresh):
             pred[~fresh] = chains.step(self.alpha[~fresh], self.transmats, self.sizes)
         pred[fresh] = self.entry
-        rows = chains.table_rows(self.frames, self.start_row, self.period)
-        if self.full[rows].all():     # every state reachable (e.g. any window after its start)
+        settled = self.period == 1 and self.frames.min() >= self.start_row
+        rows = self.start_row if settled else chains.table_rows(self.frames, self.start_row,
+                                                                 self.period)
+        if np.all(self.full[rows]):   # every state reachable (e.g. any window after its start)
             masks = None
             peak = np.array([log_b.max()])
         else:
-            masks = self.masks[rows]
+            masks = self.masks[rows] if not settled else self.masks[rows][None, :]
             peak = chains.reachable_peak(log_b[None, :], masks)
         self.alpha, log_c, shift, log_r, log_delta = chains.scaled_update(
             pred, log_b[None, :], peak, masks, self.lowest, self.lost, precise=False,
