@@ -138,8 +138,8 @@ class _Group:
             self.log_p = self.log_p + norm
             return
         settled = self.period == 1 and frames.min() >= self.start_row
-        rows = self.start_row if settled else chains.table_rows(frames, self.start_row,
-                                                                 self.period)
+        rows = (self.start_row if settled
+                else chains.table_rows(frames, self.start_row, self.period))
         if np.all(self.full[rows]):   # every state reachable (e.g. any window after its start)
             masks = None
             peak = log_b.max(axis=1)[:, None]                                # (G, 1)

@@ -69,11 +69,12 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     the reachable states) (E_{t-1} is divided by it) and the log of the bound on the mass
     dropped now, relative to c (module docstring). lost: M K tiny. precise=False bounds each
     row with a drop by K (FLOOR + tiny + lost) (cheaper, looser) instead of summing
-    (pred + lost) exp(log b - shift) over its dropped entries in log space. reachable=None: every state is reachable. flush=False
-    keeps the dropped entries' partial values (a filter that is never smoothed needs no
-    zeros; the bound counts their whole value as missing all the same). A row whose every
-    entry would drop is rescaled by the best state it still holds (pred >= FLOOR) instead:
-    the reachable states that then exceed b = 1 are capped and their deficit enters delta.
+    (pred + lost) exp(log b - shift) over its dropped entries in log space. reachable=None:
+    every state is reachable. flush=False keeps the dropped entries' partial values (a
+    filter that is never smoothed needs no zeros; the bound counts their whole value as
+    missing all the same). A row whose every entry would drop is rescaled by the best state
+    it still holds (pred >= FLOOR) instead: the reachable states that then exceed b = 1 are
+    capped and their deficit enters delta.
     """
     # peak may be (..., 1): one shift for every filter of a row, one exp per model.
     b = np.exp(np.minimum(log_b - np.asarray(peak)[..., None], 0.0))

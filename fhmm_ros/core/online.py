@@ -82,8 +82,8 @@ class _Filters:
             pred[~fresh] = chains.step(self.alpha[~fresh], self.transmats, self.sizes)
         pred[fresh] = self.entry
         settled = self.period == 1 and self.frames.min() >= self.start_row
-        rows = self.start_row if settled else chains.table_rows(self.frames, self.start_row,
-                                                                 self.period)
+        rows = (self.start_row if settled
+                else chains.table_rows(self.frames, self.start_row, self.period))
         if np.all(self.full[rows]):   # every state reachable (e.g. any window after its start)
             masks = None
             peak = np.array([log_b.max()])
