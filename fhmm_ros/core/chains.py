@@ -72,9 +72,9 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     (pred + lost) exp(log b - shift) over its dropped entries in log space. reachable=None:
     every state is reachable. flush=False keeps the dropped entries' partial values (a
     filter that is never smoothed needs no zeros; the bound counts their whole value as
-    missing all the same). A row whose every entry would drop is rescaled by the best state
-    it still holds (pred >= FLOOR) instead: the reachable states that then exceed b = 1 are
-    capped and their deficit enters delta.
+    missing all the same). A row whose kept mass would fall below FLOOR is rescaled by the
+    best state it still holds (pred >= FLOOR, or any normal pred when flush=False) instead:
+    the reachable states that then exceed b = 1 are capped and their deficit enters delta.
     """
     # peak may be (..., 1): one shift for every filter of a row, one exp per model.
     b = np.exp(np.minimum(log_b - np.asarray(peak)[..., None], 0.0))
@@ -87,7 +87,7 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     if flush:
         np.putmask(a, low, 0.0)
     c = a.sum(axis=-1)
-    if c.min() > 0.0:            # the common case: no rescaling, shift = peak
+    if c.min() >= lowest:        # the common case: no rescaling, shift = peak
         log_c = np.log(c)
         alpha = a * (1.0 / c)[..., None]
         shift = np.broadcast_to(peak, c.shape)
@@ -99,14 +99,18 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
         else:
             log_delta = math.log(held) - log_c
         return alpha, log_c, shift, log_c, log_delta
-    dead = ~(c > 0.0)
+    dead = ~(c >= lowest)       # everything dropped (or NaN): rescale these rows
     log_b = np.broadcast_to(log_b, pred.shape)
     reachable = True if reachable is None else reachable
     shift = np.array(np.broadcast_to(peak, c.shape), dtype=float)
-    shift[dead] = np.where(pred[dead] >= lowest, log_b[dead], -np.inf).max(axis=-1)
+    # Rescale by the best state still held with full precision: pred >= FLOOR when dropped
+    # entries are zeroed (smoothing needs kept pred >= FLOOR), any normal pred otherwise.
+    support = lowest if flush else TINY
+    shift[dead] = np.where(pred[dead] >= support, log_b[dead], -np.inf).max(axis=-1)
     redo = pred[dead] * np.exp(np.minimum(log_b[dead] - shift[dead][:, None], 0.0))
     low[dead] = redo < lowest
-    redo[low[dead]] = 0.0
+    if flush:
+        redo[low[dead]] = 0.0
     a[dead] = redo
     c[dead] = redo.sum(axis=-1)
     drop = drop | ((low | (log_b > shift[..., None])) & reachable & dead[..., None])
