@@ -89,3 +89,25 @@ def test_a_bank_reports_the_gap_of_a_lost_advantage_and_its_exact_mode_keeps_it(
     assert truth[0] == pytest.approx(model.score(X), rel=1e-12)
     assert value[0] < truth[0] - 100.0 and not bank.certified[0]
     assert truth[0] <= value[0] + bank.gaps[0]
+
+
+def test_on_real_takes_the_exact_score_lies_within_each_value_and_its_gap(hdm05_root):
+    from fhmm_ros.library import load_library
+    from fhmm_ros.mocap.dataset import class_folders, load_takes, takes
+    lib = load_library()
+    models = [m.model for m in lib]
+    paths = [takes(folder)[0] for folder in class_folders(hdm05_root)[::3]]
+    bank = BankScorer(models)
+    n_certified = 0
+    for motion in load_takes(paths, rate=lib.rate_hz):
+        X = motion.positions
+        bank.reset()
+        for y in X:
+            value, _ = bank.update(y)
+        truth = np.array([m.score(X) for m in models])
+        tol = 1e-9 * np.abs(truth)
+        assert np.all(value <= truth + tol) and np.all(truth <= value + bank.gaps + tol)
+        certified = bank.certified
+        np.testing.assert_allclose(value[certified], truth[certified], rtol=1e-9)
+        n_certified += int(certified.sum())
+    assert n_certified > 0
