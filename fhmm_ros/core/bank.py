@@ -71,6 +71,7 @@ class _Group:
         self.start_row, self.period, self.masks = chains.reachable_table(
             [(s, p[1]) for s, p in zip(starts, params)])                # (G, rows, K)
         self.full = self.masks.all(axis=(0, 2))                            # (rows,)
+        self.penalty = np.where(self.masks[:, self.start_row], 0.0, -np.inf)[:, None, :]
         if self.exact:
             self.log_trans = [_GroupLogTransitions(A) for A in self.transmats]
             with np.errstate(divide='ignore'):
@@ -141,14 +142,15 @@ class _Group:
         rows = (self.start_row if settled
                 else chains.table_rows(frames, self.start_row, self.period))
         if np.all(self.full[rows]):   # every state reachable (e.g. any window after its start)
-            masks = None
-            peak = log_b.max(axis=1)[:, None]                                # (G, 1)
+            masks, lb = None, log_b[:, None, :]
+        elif settled:                 # unreachable states at -inf: exp gives them exactly 0
+            masks, lb = self.masks[:, rows][:, None, :], log_b[:, None, :] + self.penalty
         else:
-            masks = self.masks[:, rows] if not settled else self.masks[:, rows][:, None, :]
-            peak = chains.reachable_peak(log_b[:, None, :], masks)          # (G, S or 1)
+            masks, lb = self.masks[:, rows], log_b[:, None, :]
+        peak = (lb.max(axis=-1) if masks is None or settled
+                else chains.reachable_peak(lb, masks))                      # (G, S or 1)
         self.alpha, log_c, shift, log_r, log_delta = chains.scaled_update(
-            pred, log_b[:, None, :], peak, masks, self.lowest, self.lost, precise=False,
-            flush=False)
+            pred, lb, peak, masks, self.lowest, self.lost, precise=False, flush=False)
         self.log_E = chains.grow_bound(self.log_E, log_r, log_delta)
         self.log_p = self.log_p + log_c + shift
 

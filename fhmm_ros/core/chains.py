@@ -77,6 +77,7 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
     the reachable states that then exceed b = 1 are capped and their deficit enters delta.
     """
     # peak may be (..., 1): one shift for every filter of a row, one exp per model.
+    # Unreachable states may exceed the peak: capped at exp(0) (their pred is exactly 0).
     b = np.exp(np.minimum(log_b - np.asarray(peak)[..., None], 0.0))
     a = pred * b
     low = a < lowest
@@ -97,7 +98,7 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
             log_delta = _precise_delta(pred, np.broadcast_to(log_b, pred.shape), shift, drop,
                                        lost, log_c)
         else:
-            log_delta = math.log(held) - log_c
+            log_delta = np.where(drop.any(axis=-1), math.log(held) - log_c, -np.inf)
         return alpha, log_c, shift, log_c, log_delta
     dead = ~(c >= lowest)       # everything dropped (or NaN): rescale these rows
     log_b = np.broadcast_to(log_b, pred.shape)
@@ -121,7 +122,7 @@ def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flus
         if precise:
             log_delta = _precise_delta(pred, log_b, shift, drop, lost, log_c)
         else:
-            log_delta = np.log(held) - log_c
+            log_delta = np.where(drop.any(axis=-1), math.log(held) - log_c, -np.inf)
             log_delta[dead] = _precise_delta(pred[dead], log_b[dead], shift[dead], drop[dead],
                                              lost, log_c[dead])
     return alpha, log_c, shift, log_r, log_delta
