@@ -91,7 +91,8 @@ def baseline_costs(tree, models, stream, windows, frames, n_filters):
         arrays = {'stream': stream}
         for i, m in enumerate(models):
             arrays.update({f'{i}_pi': m.startprob_, f'{i}_A': m.transmat_,
-                           f'{i}_W': m.means_, f'{i}_C': m.covars_})
+                           f'{i}_W': m.means_, f'{i}_C': m.covars_,
+                           f'{i}_shape': [m.n_chains, m.n_states]})
         np.savez(pathlib.Path(tmp) / 'bank.npz', **arrays)
         code = (
             'import json, sys, numpy as np\n'
@@ -101,7 +102,8 @@ def baseline_costs(tree, models, stream, windows, frames, n_filters):
             f'z = np.load({str(pathlib.Path(tmp) / "bank.npz")!r})\n'
             'models = []\n'
             f'for i in range({len(models)}):\n'
-            '    m = FactorialHMM(n_chains=2, n_states=15)\n'
+            "    m = FactorialHMM(n_chains=int(z[f'{i}_shape'][0]), "
+            "n_states=int(z[f'{i}_shape'][1]))\n"
             "    m.startprob_, m.transmat_ = z[f'{i}_pi'], z[f'{i}_A']\n"
             "    m.means_, m.covars_ = z[f'{i}_W'], z[f'{i}_C']\n"
             '    models.append(m)\n'
