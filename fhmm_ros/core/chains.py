@@ -201,6 +201,12 @@ class _ChainReach:
                 self.seen[key] = len(self.sets)
                 self.sets.append(nxt)
 
+    def period(self):
+        """Return (first frame of the cycle, its period), generating sets until one repeats."""
+        while self.cycle is None:
+            self._grow(len(self.sets) + 1)
+        return self.cycle
+
     def index(self, frames):
         """Index into self.sets of each frame number in the int array `frames`."""
         self._grow(int(frames.max()) + 1 if frames.size else 0)
@@ -220,6 +226,10 @@ class Reachability:
 
     def __init__(self, startprobs, transmats):
         self._chains = [_ChainReach(pi, A) for pi, A in zip(startprobs, transmats)]
+
+    def cycles(self):
+        """Return each chain's (first frame of its cycle of reachable sets, period)."""
+        return [c.period() for c in self._chains]
 
     def masks(self, start, stop):
         """Return (stop - start, K) bool: reachable joint states at frames start..stop-1."""
@@ -250,11 +260,7 @@ def reachable_table(models_chains):
     start + (t - start) % period (see table_rows).
     """
     reaches = [Reachability(sp, tm) for sp, tm in models_chains]
-    for r in reaches:
-        for c in r._chains:
-            while c.cycle is None:
-                c._grow(len(c.sets) + 1)
-    cycles = [c.cycle for r in reaches for c in r._chains]
+    cycles = [cycle for r in reaches for cycle in r.cycles()]
     start = max(first for first, _ in cycles)
     period = int(np.lcm.reduce([p for _, p in cycles]))
     return start, period, np.stack([r.masks(0, start + period) for r in reaches])
