@@ -148,3 +148,23 @@ def test_a_long_tight_sequence_scores_exactly_in_chunks():
     finally:
         base.SCORE_CHUNK = old
     assert value == pytest.approx(oracle_hmm(model, X)[0], rel=REL)
+
+
+@pytest.mark.parametrize('seed', range(20))
+def test_reachable_sets_equal_direct_iteration_on_random_sparse_chains(seed):
+    from fhmm_ros.core.chains import Reachability
+    rng = np.random.default_rng(seed)
+    sizes = [int(n) for n in rng.integers(1, 6, size=2)]
+    startprobs = [(rng.random(n) < 0.4) | (np.arange(n) == rng.integers(n)) for n in sizes]
+    transmats = []
+    for n in sizes:   # sparse rows, one entry always on (rows must be non-empty): cycles abound
+        A = (rng.random((n, n)) < 0.3)
+        A[np.arange(n), rng.integers(0, n, n)] = True
+        transmats.append(A / A.sum(axis=1, keepdims=True))
+    startprobs = [p / p.sum() for p in startprobs]
+    masks = Reachability(startprobs, transmats).masks(0, 60)
+    sets = [p > 0 for p in startprobs]
+    for t in range(60):
+        joint = np.logical_and.outer(sets[0], sets[1]).reshape(-1)
+        np.testing.assert_array_equal(masks[t], joint)
+        sets = [(s.astype(float) @ (A > 0)) > 0 for s, A in zip(sets, transmats)]
