@@ -20,7 +20,10 @@ occupy), so
     E_t = delta_t + E_{t-1} / c_t >= sum_s e_t(s)        (computed in log space),
 
 and log P(Y) lies in [L, L + log(1 + E_T)] for the scaled value L, while the posteriors of
-every frame are off by at most E_T / (1 + E_T) in total variation.
+every frame are off by at most E_T / (1 + E_T) in total variation. (A frame whose kept mass
+would fall below FLOOR is rescaled by a lower shift, the best state still held; reachable
+states above it are capped at b = 1 and counted in delta_t, and c_t in E's recursion becomes
+c_t / max b_t over the reachable states: see scaled_update.)
 
 Invariant (CERTIFIED): a sequence's scaled results are used only if E_T <= eps, i.e. the
 dropped mass is below one rounding error of the result; otherwise the whole sequence is
