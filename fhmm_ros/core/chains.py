@@ -1,23 +1,139 @@
 """
 Exact inference on M independent Markov chains whose joint state emits each frame.
 
-Numerics: scaled probabilities. Emissions enter as exp(log b_t - max_k log b_t) and every
-forward step is normalised by c_t, so log P(Y) = sum_t (log c_t + max_k log b_t) never
-underflows. The smoothing pass works on posteriors directly (gamma_{t-1} = alpha_{t-1} *
-A (gamma_t / pred_t)), so no quantity can overflow. Scaled filtering drops joint states whose
-probability underflows; when a frame is explained far better by such a dropped but reachable
-state than by every kept one (LOST_NATS), the sequence is recomputed exactly in log space
-(logspace.py). The joint state lives in an (N_1, ..., N_M) tensor; one transition step contracts
-each chain's axis with its own A_m in turn, costing O(K * sum_m N_m) for K = prod_m N_m, so
-the N^M x N^M joint transition matrix is never built (Ghahramani & Jordan 1997, sec. 3.1).
+Numerics: scaled probabilities, certified exact by a bound on what they lose; log space
+(logspace.py) for the sequences the bound does not certify.
+
+The scaled forward pass stores alpha_t = a_t / c_t, a_t = pred_t * b_t, c_t = sum a_t, with
+b_t = exp(log b_t - peak_t), peak_t the maximum of log b_t over the joint states reachable
+at t in exact arithmetic (from pi's support through A's non-zeros, see Reachability), so
+b_t <= 1 on every reachable state. Entries with a_t(s) < FLOOR = M K tiny / eps (tiny: the
+smallest normal float, eps: the machine epsilon) are set to zero ("dropped"). Every term
+the recursions lose to underflow is below tiny and at most M K of them reach one entry, so
+every kept entry is exact to O(eps) relative and the computed pass is exactly the sum over
+the paths that avoid dropped entries. Let e_t >= 0 be the missing forward mass, relative to
+the computed normalisers. Then e_t = delta_t + b_t * (A' e_{t-1}) / c_t, where delta_t is
+the mass dropped at t, bounded entry-wise by (pred_t(s) + M K tiny) * exp(log b_t(s) -
+peak_t) / c_t; A' preserves mass and b_t <= 1 on reachable states (the only ones e_t can
+occupy), so
+
+    E_t = delta_t + E_{t-1} / c_t >= sum_s e_t(s)        (computed in log space),
+
+and log P(Y) lies in [L, L + log(1 + E_T)] for the scaled value L, while the posteriors of
+every frame are off by at most E_T / (1 + E_T) in total variation. (A frame whose kept mass
+would fall below FLOOR is rescaled by a lower shift, the best state still held; reachable
+states above it are capped at b = 1 and counted in delta_t, and c_t in E's recursion becomes
+c_t / max b_t over the reachable states: see scaled_update.)
+
+Invariant (CERTIFIED): a sequence's scaled results are used only if E_T <= eps, i.e. the
+dropped mass is below one rounding error of the result; otherwise the whole sequence is
+recomputed in log space, which is exact for any dynamic range. No threshold is tuned: FLOOR
+and eps come from the float format. E never decreases (c_t <= 1), so a pass can give up at
+the first frame where E_t > eps. Because every kept entry has pred_t >= FLOOR, the smoothing
+ratio gamma_t / pred_t <= 1 / FLOOR cannot overflow (gamma_{t-1} = alpha_{t-1} A (gamma_t /
+pred_t)). A frame far from every reachable state (a wrong-class motion) rescales through
+peak_t instead of underflowing. The joint state lives in an (N_1, ..., N_M) tensor; one
+transition step contracts each chain's axis with its own A_m in turn, O(K sum_m N_m) for
+K = prod_m N_m, never building the joint transition matrix (Ghahramani & Jordan 1997,
+sec. 3.1).
 """
+
+import math
 
 from fhmm_ros.core import logspace
 import numpy as np
 
-TINY = 1e-280   # below this a normaliser has lost its precision: rescale the step
-MAX_EXP = 700.0  # exp() argument cap for unreachable states in a rescaled step
-LOST_NATS = 10.0  # a dropped reachable state this much better than all kept ones -> log space
+TINY = np.finfo(float).tiny
+EPS = np.finfo(float).eps
+LOG_EPS = float(np.log(EPS))
+
+
+def floor(sizes):
+    """FLOOR below which a scaled entry is dropped (module docstring): M K tiny / eps."""
+    return len(sizes) * float(np.prod(sizes)) * TINY / EPS
+
+
+def _precise_delta(pred, log_b, shift, drop, lost, log_c):
+    """Return log sum over `drop` of (pred + lost) exp(log b - shift) / c, per row."""
+    with np.errstate(divide='ignore', invalid='ignore'):
+        bound = np.where(drop, np.log(pred + lost) + log_b - shift[..., None], -np.inf)
+        top = bound.max(axis=-1)
+        ref = np.maximum(top, -1e300)
+        log_delta = ref + np.log(np.exp(bound - ref[..., None]).sum(axis=-1)) - log_c
+    return np.where(top > -np.inf, log_delta, -np.inf)
+
+
+def scaled_update(pred, log_b, peak, reachable, lowest, lost, precise=True, flush=True):
+    """
+    One certified scaled filtering step on (..., K) predictions, vectorised over the rest.
+
+    Return (alpha, log c, shift, log r, log delta): the normalised kept values, the log
+    normaliser, the emission shift used (log P grows by log c + shift), log(c_t / max b_t over
+    the reachable states) (E_{t-1} is divided by it) and the log of the bound on the mass
+    dropped now, relative to c (module docstring). lost: M K tiny. precise=False bounds each
+    row with a drop by K (FLOOR + tiny + lost) (cheaper, looser) instead of summing
+    (pred + lost) exp(log b - shift) over its dropped entries in log space. reachable=None:
+    every state is reachable. flush=False keeps the dropped entries' partial values (a
+    filter that is never smoothed needs no zeros; the bound counts their whole value as
+    missing all the same). A row whose kept mass would fall below FLOOR is rescaled by the
+    best state it still holds (pred >= FLOOR, or any normal pred when flush=False) instead:
+    the reachable states that then exceed b = 1 are capped and their deficit enters delta.
+    """
+    # peak may be (..., 1): one shift for every filter of a row, one exp per model.
+    # Unreachable states may exceed the peak: capped at exp(0) (their pred is exactly 0).
+    b = np.exp(np.minimum(log_b - np.asarray(peak)[..., None], 0.0))
+    a = pred * b
+    low = a < lowest
+    drop = low if reachable is None else low & reachable
+    if not precise:
+        # K entries at most, each below FLOOR + tiny + lost: a bound for any row with a drop.
+        held = a.shape[-1] * (lowest * (1.0 + 4.0 * EPS) + TINY + 1.01 * lost)
+    if flush:
+        np.putmask(a, low, 0.0)
+    c = a.sum(axis=-1)
+    if c.min() >= lowest:        # the common case: no rescaling, shift = peak
+        log_c = np.log(c)
+        alpha = a * (1.0 / c)[..., None]
+        shift = np.broadcast_to(peak, c.shape)
+        if not drop.any():
+            return alpha, log_c, shift, log_c, np.full(c.shape, -np.inf)
+        if precise:
+            log_delta = _precise_delta(pred, np.broadcast_to(log_b, pred.shape), shift, drop,
+                                       lost, log_c)
+        else:
+            log_delta = np.where(drop.any(axis=-1), math.log(held) - log_c, -np.inf)
+        return alpha, log_c, shift, log_c, log_delta
+    dead = ~(c >= lowest)       # everything dropped (or NaN): rescale these rows
+    log_b = np.broadcast_to(log_b, pred.shape)
+    reachable = True if reachable is None else reachable
+    shift = np.array(np.broadcast_to(peak, c.shape), dtype=float)
+    # Rescale by the best state still held with full precision: pred >= FLOOR when dropped
+    # entries are zeroed (smoothing needs kept pred >= FLOOR), any normal pred otherwise.
+    support = lowest if flush else TINY
+    shift[dead] = np.where(pred[dead] >= support, log_b[dead], -np.inf).max(axis=-1)
+    redo = pred[dead] * np.exp(np.minimum(log_b[dead] - shift[dead][:, None], 0.0))
+    low[dead] = redo < lowest
+    if flush:
+        redo[low[dead]] = 0.0
+    a[dead] = redo
+    c[dead] = redo.sum(axis=-1)
+    drop = drop | ((low | (log_b > shift[..., None])) & reachable & dead[..., None])
+    with np.errstate(divide='ignore', invalid='ignore'):
+        log_c = np.log(c)
+        alpha = a / np.where(c > 0.0, c, 1.0)[..., None]
+        log_r = log_c - (peak - shift)
+        if precise:
+            log_delta = _precise_delta(pred, log_b, shift, drop, lost, log_c)
+        else:
+            log_delta = np.where(drop.any(axis=-1), math.log(held) - log_c, -np.inf)
+            log_delta[dead] = _precise_delta(pred[dead], log_b[dead], shift[dead], drop[dead],
+                                             lost, log_c[dead])
+    return alpha, log_c, shift, log_r, log_delta
+
+
+def grow_bound(log_E, log_r, log_delta):
+    """Return log E_t = log(delta_t + E_{t-1} / r_t), r_t = c_t / max b_t (module docstring)."""
+    return np.logaddexp(log_delta, log_E - log_r)
 
 
 def step(a, transmats, sizes):
@@ -62,82 +178,101 @@ def joint_startprob(startprobs):
     return p
 
 
-def scaled_emissions(log_b):
-    """Split (..., K) log-densities into exp(log_b - max over K) and those maxima."""
-    peak = log_b.max(axis=-1)
-    return np.exp(log_b - peak[..., None]), peak
+def reachable_peak(log_b, reachable):
+    """Return peak_t = max of (..., K) log-densities over the reachable states (..., K bool)."""
+    return np.max(np.where(reachable, log_b, -np.inf), axis=-1)
 
 
-def _rescaled(pred, log_bt):
+class _ChainReach:
+    """Reachable sets R_t of one chain: R_0 = supp(pi), R_{t+1} = successors of R_t."""
+
+    def __init__(self, pi, A):
+        self.allowed = np.asarray(A) > 0
+        self.sets = [np.asarray(pi) > 0]
+        self.seen = {self.sets[0].tobytes(): 0}
+        self.cycle = None      # (first index of the cycle, period) once a set repeats
+
+    def _grow(self, n_frames):
+        """Extend the sets until n_frames are known or the sequence of sets repeats."""
+        while self.cycle is None and len(self.sets) < n_frames:
+            nxt = self.allowed[self.sets[-1]].any(axis=0)
+            key = nxt.tobytes()
+            if key in self.seen:   # finitely many sets: the sequence is eventually periodic
+                first = self.seen[key]
+                self.cycle = (first, len(self.sets) - first)
+            else:
+                self.seen[key] = len(self.sets)
+                self.sets.append(nxt)
+
+    def period(self):
+        """Return (first frame of the cycle, its period), generating sets until one repeats."""
+        while self.cycle is None:
+            self._grow(len(self.sets) + 1)
+        return self.cycle
+
+    def index(self, frames):
+        """Index into self.sets of each frame number in the int array `frames`."""
+        self._grow(int(frames.max()) + 1 if frames.size else 0)
+        if self.cycle is None:
+            return frames
+        first, period = self.cycle
+        return np.where(frames < first, frames, first + (frames - first) % period)
+
+
+class Reachability:
     """
-    Emission row rescaled by its maximum over the states pred can reach, and that shift.
+    Joint states reachable in exact arithmetic at each frame (outer product of chain sets).
 
-    Used when the row-max scaling underflows on pred's support (a frame far from every
-    reachable state, e.g. a wrong-class motion); unreachable states are capped, not inf.
+    Terminates on any chain: a chain's sets are generated until one repeats (cycles,
+    periodic and ergodic chains included), then indexed periodically.
     """
-    shift = float(log_bt[pred > 0.0].max())
-    return np.exp(np.minimum(log_bt - shift, MAX_EXP)), shift
 
+    def __init__(self, startprobs, transmats):
+        self._chains = [_ChainReach(pi, A) for pi, A in zip(startprobs, transmats)]
 
-def reachability(startprobs, transmats, n_frames):
-    """
-    Joint states reachable at each frame in exact arithmetic, as a callable t -> (K,) bool.
+    def cycles(self):
+        """Return each chain's (first frame of its cycle of reachable sets, period)."""
+        return [c.period() for c in self._chains]
 
-    Per chain the reachable set grows from pi's support through A's non-zeros until it stops
-    changing; the joint set is their outer product.
-    """
-    per_chain = []
-    for pi, A in zip(startprobs, transmats):
-        sets = [pi > 0]
-        while len(sets) < n_frames:
-            nxt = (sets[-1].astype(float) @ (A > 0)) > 0
-            if np.array_equal(nxt, sets[-1]):
-                break
-            sets.append(nxt)
-        per_chain.append(sets)
-    cache = {}
+    def masks(self, start, stop):
+        """Return (stop - start, K) bool: reachable joint states at frames start..stop-1."""
+        frames = np.arange(start, stop)
+        mask = np.ones((len(frames), 1), dtype=bool)
+        for c in self._chains:
+            idx = c.index(frames)
+            rows = np.array(c.sets)[idx]
+            mask = (mask[:, :, None] & rows[:, None, :]).reshape(len(frames), -1)
+        return mask
 
-    def at(t):
-        key = tuple(min(t, len(sets) - 1) for sets in per_chain)
-        if key not in cache:
-            mask = np.ones(1, dtype=bool)
-            for sets, k in zip(per_chain, key):
-                mask = np.logical_and.outer(mask, sets[k]).reshape(-1)
-            cache[key] = mask
-        return cache[key]
-    return at
-
-
-def lost_state_wins(log_bt, kept, reachable):
-    """Tell whether a reachable state the filter dropped beats every kept state by LOST_NATS."""
-    lost = reachable & ~kept
-    if not lost.any():
-        return False
-    best_kept = log_bt[kept].max() if kept.any() else -np.inf
-    return bool(log_bt[lost].max() > best_kept + LOST_NATS)
-
-
-def _lost_states_win(log_b, alpha, lengths, exact, make_reach):
-    """
-    (S,) bool: sequences where some frame's filter dropped a reachable state that wins.
-
-    Only frames whose best-explaining state has zero filtered probability can qualify
-    (lost_state_wins); they are found for all frames at once, and reachability is built only
-    when there is one. Sequences already marked `exact` are skipped.
-    """
-    T, S, _ = log_b.shape
-    top = log_b.argmax(axis=2)                                     # (T, S)
-    dropped = np.take_along_axis(alpha, top[..., None], axis=2)[..., 0] == 0.0
-    dropped &= np.arange(T)[:, None] < lengths[None, :]
-    dropped &= ~exact[None, :]
-    out = np.zeros(S, dtype=bool)
-    if not dropped.any():
+    def counts(self, start, stop):
+        """Return (stop - start,) int: number of reachable joint states at each frame."""
+        frames = np.arange(start, stop)
+        out = np.ones(len(frames), dtype=np.int64)
+        for c in self._chains:
+            idx = c.index(frames)
+            out *= np.array([s.sum() for s in c.sets])[idx]
         return out
-    reach = make_reach()
-    for t, i in zip(*np.nonzero(dropped)):
-        if not out[i]:
-            out[i] = lost_state_wins(log_b[t, i], alpha[t, i] > 0.0, reach(t))
-    return out
+
+
+def reachable_table(models_chains):
+    """
+    Reachable joint states of several models at every frame, as one periodic table.
+
+    models_chains: list of (startprobs, transmats). Returns (start, period, masks) with masks
+    (n_models, start + period, K) bool; frame t reads row t if t < start + period, else row
+    start + (t - start) % period (see table_rows).
+    """
+    reaches = [Reachability(sp, tm) for sp, tm in models_chains]
+    cycles = [cycle for r in reaches for cycle in r.cycles()]
+    start = max(first for first, _ in cycles)
+    period = int(np.lcm.reduce([p for _, p in cycles]))
+    return start, period, np.stack([r.masks(0, start + period) for r in reaches])
+
+
+def table_rows(frames, start, period):
+    """Row of reachable_table's masks that holds each frame number in `frames`."""
+    frames = np.asarray(frames)
+    return np.where(frames < start, frames, start + (frames - start) % period)
 
 
 class Posteriors:
@@ -155,10 +290,10 @@ class Posteriors:
         self._counts = counts  # two-slice counts computed in log space, when used
 
     @classmethod
-    def exact_log_space(cls, log_b, startprobs, transmats):
-        """Posteriors of one sequence computed entirely in log space (logspace.py)."""
-        gamma, counts, log_p = logspace.posterior_arrays(log_b, startprobs, transmats)
-        return cls(gamma, log_p, transmats, [len(p) for p in startprobs], counts=counts)
+    def from_log_space(cls, arrays, transmats, sizes):
+        """Posteriors from logspace.posterior_arrays' (gamma, counts, log P(Y))."""
+        gamma, counts, log_p = arrays
+        return cls(gamma, log_p, transmats, sizes, counts=counts)
 
     def chain_marginals(self, m):
         """<S_t^(m)>: (T, N_m) posterior of chain m alone."""
@@ -196,10 +331,10 @@ def forward_backward(log_bs, startprobs, transmats):
     Exact posteriors of several sequences, stepped together through time.
 
     log_bs: list of (T_i, K) log-densities. Forward: alpha_t = b_t * pred_t / c_t with
-    pred_t = A' alpha_{t-1}; log P(Y) = sum_t log c_t + shift_t. Smoothing: r_t = gamma_t /
+    pred_t = A' alpha_{t-1}; log P(Y) = sum_t log c_t + peak_t. Smoothing: r_t = gamma_t /
     pred_t, gamma_{t-1} = alpha_{t-1} * A r_t, starting from gamma = alpha at each sequence's
-    own end (shorter sequences are padded). A sequence whose filtering dropped a state that
-    later wins (lost_state_wins) is recomputed in log space. Returns a list of Posteriors.
+    own end (shorter sequences are padded). Sequences the bound does not certify (module
+    docstring) are recomputed together in log space. Returns a list of Posteriors.
     """
     sizes = [len(p) for p in startprobs]
     lengths = np.array([len(x) for x in log_bs])
@@ -207,47 +342,53 @@ def forward_backward(log_bs, startprobs, transmats):
     log_b = np.zeros((T, S, K))
     for i, x in enumerate(log_bs):
         log_b[:len(x), i] = x
-    b, peak = scaled_emissions(log_b)
-    alpha = np.empty_like(b)
-    preds = np.empty_like(b)
-    c = np.empty((T, S))
-    exact = np.zeros(S, dtype=bool)   # needs the log-space recomputation
+    reach = Reachability(startprobs, transmats)
+    masks = reach.masks(0, T)
+    peak = reachable_peak(log_b, masks[:, None, :])
+    lowest, lost = floor(sizes), len(sizes) * K * TINY
+    alpha = np.empty_like(log_b)
+    preds = np.empty_like(log_b)
+    log_c = np.zeros((T, S))
+    log_E = np.full(S, -np.inf)
+    certified = np.ones(S, dtype=bool)
     pred = np.tile(joint_startprob(startprobs), (S, 1))
-    for t in range(T):
-        if t:
-            pred = step(alpha[t - 1], transmats, sizes)
-        preds[t] = pred
-        a = pred * b[t]
-        ct = a.sum(axis=1)
-        if not ct.min() > TINY:
-            for i in np.flatnonzero(~(ct > TINY)):
-                exact[i] |= t < lengths[i]
-                b[t, i], peak[t, i] = _rescaled(pred[i], log_b[t, i])
-                a[i] = pred[i] * b[t, i]
-                ct[i] = a[i].sum()
-        c[t] = ct
-        alpha[t] = a / ct[:, None]
-    exact |= _lost_states_win(log_b, alpha, lengths, exact,
-                              lambda: reachability(startprobs, transmats, T))
-    gamma = np.empty_like(b)
-    ratio = np.zeros_like(b)
-    ends = {int(n) - 1: np.flatnonzero(lengths == n) for n in np.unique(lengths)}
-    gamma[-1] = alpha[-1]
-    with np.errstate(divide='ignore', invalid='ignore'):
-        for t in range(T - 1, 0, -1):
-            ratio[t] = np.where(gamma[t] > 0.0, gamma[t] / np.maximum(preds[t], 1e-300), 0.0)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        for t in range(T):
+            if t:
+                pred = step(alpha[t - 1], transmats, sizes)
+            preds[t] = pred
+            alpha[t], lc, shift, log_r, log_delta = scaled_update(pred, log_b[t], peak[t],
+                                                                  masks[t], lowest, lost)
+            live = t < lengths
+            log_c[t] = np.where(live, lc + shift, 0.0)
+            log_E = np.where(live, grow_bound(log_E, log_r, log_delta), log_E)
+            certified &= ~(log_E > LOG_EPS)
+            if not certified.any():
+                break      # every sequence goes to log space: the scaled pass is not needed
+        gamma = np.empty_like(alpha)
+        ratio = np.zeros_like(alpha)
+        ends = {int(n) - 1: np.flatnonzero(lengths == n) for n in np.unique(lengths)}
+        gamma[-1] = alpha[-1]
+        for t in range(T - 1 if certified.any() else 0, 0, -1):
+            # pred_t >= FLOOR wherever gamma_t > 0 (module docstring): the ratio is finite.
+            seen = gamma[t] > 0.0
+            ratio[t] = np.where(seen, gamma[t] / np.where(seen, preds[t], 1.0), 0.0)
             g = alpha[t - 1] * step_back(ratio[t], transmats, sizes)
             gamma[t - 1] = g / g.sum(axis=1, keepdims=True)
             if t - 1 in ends:
                 gamma[t - 1, ends[t - 1]] = alpha[t - 1, ends[t - 1]]
-    out = []
-    for i, n in enumerate(lengths):
-        if exact[i]:
-            out.append(Posteriors.exact_log_space(log_bs[i], startprobs, transmats))
-            continue
-        log_p = np.sum(np.log(c[:n, i])) + np.sum(peak[:n, i])
-        out.append(Posteriors(gamma[:n, i], log_p, transmats, sizes, alpha=alpha[:n, i],
-                              ratio=ratio[:n, i]))
+    out = [None] * S
+    redo = np.flatnonzero(~certified)
+    if redo.size:
+        arrays = logspace.posterior_arrays_batch([log_bs[i] for i in redo], startprobs,
+                                                 transmats)
+        for i, arr in zip(redo, arrays):
+            out[i] = Posteriors.from_log_space(arr, transmats, sizes)
+    for i in np.flatnonzero(certified):
+        n = lengths[i]
+        log_p = np.sum(log_c[:n, i])
+        out[i] = Posteriors(gamma[:n, i], log_p, transmats, sizes, alpha=alpha[:n, i],
+                            ratio=ratio[:n, i])
     return out
 
 
@@ -280,40 +421,36 @@ def posteriors(log_b, startprobs, transmats):
 
 def log_likelihood(log_b_chunks, startprobs, transmats, exact_chunks=None):
     """
-    Return log P(Y) by the scaled forward pass in O(K) memory, over chunks of log_b.
+    Return log P(Y) by the certified scaled forward pass in O(K) memory, over chunks of log_b.
 
-    exact_chunks: a callable returning the chunks again; used to recompute log P(Y) in log
-    space when scaled filtering dropped a state that later wins (see lost_state_wins).
+    exact_chunks: a callable returning the chunks again, used to recompute log P(Y) in log
+    space as soon as the bound on the dropped mass exceeds eps (module docstring). Without
+    it the chunks must be re-iterable (e.g. a list).
     """
     sizes = [len(p) for p in startprobs]
-    a = None
+    K = int(np.prod(sizes))
+    reach = Reachability(startprobs, transmats)
+    lowest, lost = floor(sizes), len(sizes) * K * TINY
+    alpha = None
+    log_E = -np.inf
     total = 0.0
     offset = 0
-    reach = None
-    for log_b in log_b_chunks:
-        b, peak = scaled_emissions(log_b)
-        top = log_b.argmax(axis=1)
-        total += float(np.sum(peak))
-        norms = np.empty(b.shape[0])
-        for t in range(b.shape[0]):
-            pred = joint_startprob(startprobs)[None] if a is None else step(a, transmats, sizes)
-            a = pred * b[t]
-            ct = a.sum()
-            doubtful = not ct > TINY or a[0, top[t]] == 0.0
-            if doubtful and exact_chunks is not None and reach is None:
-                reach = reachability(startprobs, transmats, 10 ** 9)   # only when needed
-            if doubtful and exact_chunks is not None and (
-                    not ct > TINY or lost_state_wins(log_b[t], a[0] > 0.0, reach(offset + t))):
-                return logspace.log_likelihood(exact_chunks(), startprobs, transmats)
-            if not ct > TINY:
-                bt, shift = _rescaled(pred[0], log_b[t])
-                total += shift - peak[t]
-                a = pred * bt
-                ct = a.sum()
-            norms[t] = ct
-            a = a / ct
-        offset += b.shape[0]
-        total += float(np.sum(np.log(norms)))
+    with np.errstate(divide='ignore', invalid='ignore'):
+        for log_b in log_b_chunks:
+            n = log_b.shape[0]
+            masks = reach.masks(offset, offset + n)
+            peak = reachable_peak(log_b, masks)
+            for t in range(n):
+                pred = (joint_startprob(startprobs)[None] if alpha is None
+                        else step(alpha, transmats, sizes))
+                alpha, log_c, shift, log_r, log_delta = scaled_update(
+                    pred, log_b[t:t + 1], peak[t:t + 1], masks[t], lowest, lost)
+                log_E = grow_bound(log_E, log_r[0], log_delta[0])
+                if not log_E <= LOG_EPS:
+                    chunks = log_b_chunks if exact_chunks is None else exact_chunks()
+                    return logspace.log_likelihood(chunks, startprobs, transmats)
+                total += log_c[0] + shift[0]
+            offset += n
     return float(total)
 
 
