@@ -6,15 +6,7 @@ import fhmm_ros
 
 PACKAGE = pathlib.Path(fhmm_ros.__file__).resolve().parent
 # Reads of a private name outside its own module, each with the reason it is tolerated:
-ALLOWED_PRIVATE = {
-    # core.chains._rescaled: a helper shared inside the core package (a module function, no
-    # class's state), used by the filters of bank and online.
-    ('fhmm_ros.core.bank', 'chains._rescaled'),
-    ('fhmm_ros.core.online', 'chains._rescaled'),
-    # online.frame_log_densities still calls the private method; the public
-    # model.log_emissions exists (core helper's file, not this branch's to edit).
-    ('fhmm_ros.core.online', 'model._log_emissions'),
-}
+ALLOWED_PRIVATE = set()   # no module reads another object's private names
 
 
 PACKAGES = {'.'.join(p.parent.relative_to(PACKAGE.parent).parts)

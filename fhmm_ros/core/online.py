@@ -191,4 +191,4 @@ class WindowScorer:
 
 def frame_log_densities(model, y):
     """Return the (K,) log-densities of one frame y (D,) under every joint state of model."""
-    return model._log_emissions(np.asarray(y, dtype=float)[None, :])[0]
+    return model.log_emissions(np.asarray(y, dtype=float)[None, :])[0]

@@ -35,8 +35,6 @@ def provenance_of(items, history, iterations, tol, seed, exemplars='all', data_n
         'max_iterations': int(iterations),
         'tol': None if tol is None else float(tol),
         'seed': int(seed),
-        'final_log_likelihood': float(history[-1]),
-        'final_log_likelihood_per_frame': float(history[-1] / frames),
         'trainer': trainer,
     }
     if skipped:
@@ -44,9 +42,23 @@ def provenance_of(items, history, iterations, tol, seed, exemplars='all', data_n
     return provenance
 
 
-def with_generation_stats(provenance, model, items, rate):
-    """Add the training takes' durations and end states, which timed generation needs."""
+def final_likelihood(provenance, model, sequences):
+    """Record the log-likelihood of the training takes under the saved (final) parameters."""
+    final = float(sum(model.score(X) for X in sequences))
+    provenance['final_log_likelihood'] = final
+    provenance['final_log_likelihood_per_frame'] = final / sum(len(X) for X in sequences)
+    return provenance
+
+
+def with_model_facts(provenance, model, items, rate):
+    """
+    Add what the saved model says of its training takes [(name, Motion)].
+
+    That is the final log-likelihood and the durations and end states that timed generation
+    needs.
+    """
     sequences = [np.asarray(m.positions, dtype=float) for _, m in items]
+    final_likelihood(provenance, model, sequences)
     provenance.update(generation_stats(model, sequences, rate))
     return provenance
 
@@ -106,7 +118,7 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
         if min_covar is not None:
             provenance['min_covar'] = float(min_covar)
         model = model_of(spec, result['arrays'])
-        with_generation_stats(provenance, model, items, rate)
+        with_model_facts(provenance, model, items, rate)
         models.append(MotionModel(label=label, model=model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
                                   provenance=provenance, licence=licence))
@@ -138,7 +150,7 @@ def select_library(data, out, candidates, criterion='bic', iterations=100, tol=N
         provenance['selection'] = sel.record
         if min_covar is not None:
             provenance['min_covar'] = float(min_covar)
-        with_generation_stats(provenance, sel.model, items, rate)
+        with_model_facts(provenance, sel.model, items, rate)
         models.append(MotionModel(label=label, model=sel.model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
                                   provenance=provenance, licence=licence))
@@ -199,7 +211,7 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
             if min_covar is not None:
                 provenance['min_covar'] = float(min_covar)
             model = h.fhmms[label] if family == 'fhmm' else h.hmms[label]
-            with_generation_stats(provenance, model, takes, rate)
+            with_model_facts(provenance, model, takes, rate)
             into.append(MotionModel(label=label, model=model, joint_names=names,
                                     rate_hz=rate, provenance=provenance, licence=licence))
     save_library(pathlib.Path(out) / hybrid.SPACE, space, attribution=attribution,

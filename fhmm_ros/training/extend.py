@@ -12,7 +12,7 @@ import sys
 from fhmm_ros.core.distance import model_distance
 from fhmm_ros.core.durations import generation_stats
 from fhmm_ros.library import add_models, load_library, MotionModel
-from fhmm_ros.training.build import provenance_of
+from fhmm_ros.training.build import final_likelihood, provenance_of
 from fhmm_ros.training.data import check_takes, TrainingError
 from fhmm_ros.training.fit import fit_model, parse_specs, spec_name
 from fhmm_ros.training.hybrid import nearest_neighbours, reason, SPACE
@@ -198,13 +198,11 @@ def add_to_library(path, items, label, iterations=100, tol=None, seed=0, distanc
         provenance['min_covar'] = float(add.min_covar)
     if add.provenance:
         provenance['hybrid'] = add.provenance
+    final_likelihood(provenance, add.model, sequences)
     provenance.update(generation_stats(add.model, sequences, lib.rate_hz))
     if add.space_model is not None:
-        history = add.space_model.monitor_.history
-        space_provenance = dict(provenance)
-        space_provenance.update(
-            iterations=len(history), final_log_likelihood=float(history[-1]),
-            final_log_likelihood_per_frame=float(history[-1] / provenance['frames']))
+        space_provenance = dict(provenance, iterations=len(add.space_model.monitor_.history))
+        final_likelihood(space_provenance, add.space_model, sequences)
         space = lib.path / lib.records['hybrid'].get('space', SPACE)
         add_models(space, [MotionModel(label=label, model=add.space_model,
                                        joint_names=lib.joint_names, rate_hz=lib.rate_hz,
