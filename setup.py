@@ -45,6 +45,7 @@ setup(
             'evaluate = fhmm_ros.tools.evaluate:main',
             'adapt = fhmm_ros.tools.adapt:main',
             'evaluate_hybrid = fhmm_ros.tools.evaluate_hybrid:main',
+            'evaluate_lopo = fhmm_ros.tools.evaluate_lopo:main',
         ],
     },
 )

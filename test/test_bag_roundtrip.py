@@ -217,3 +217,52 @@ def test_mocap2bag_on_an_hdm05_class_equals_load_dataset(hdm05_root, hdm05_motio
     assert len(back) == len(expected) == 36
     for a, b in zip(expected, back):
         np.testing.assert_allclose(b.positions, a.positions, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize('storage', ['sqlite3', 'mcap'])
+def test_a_gapped_bag_equals_the_back_to_back_one_but_for_the_stamps(tmp_path, storage):
+    from fhmm_ros.tools.mocap2bag import write_gapped_bag
+    plain = write_bag(MOTIONS, tmp_path / 'plain', storage=storage)
+    gapped = write_gapped_bag(MOTIONS, tmp_path / 'gapped', 1.5, storage=storage)
+    assert read_takes(tmp_path / 'gapped') == gapped
+    for k in range(1, len(MOTIONS)):   # the next take starts 1.5 s after the last frame
+        assert gapped[k]['start_ns'] - gapped[k - 1]['end_ns'] == 1_500_000_000
+    for a, b in zip(plain, gapped):
+        assert {**a, 'start_ns': 0, 'end_ns': 0} == {**b, 'start_ns': 0, 'end_ns': 0}
+        assert a['end_ns'] - a['start_ns'] == b['end_ns'] - b['start_ns']
+
+    def messages(path):
+        with Reader(path) as reader:
+            return [(c.topic, ns, bytes(raw)) for c, ns, raw in reader.messages()]
+    ours, theirs = messages(tmp_path / 'gapped'), messages(tmp_path / 'plain')
+    assert [t for t, _, _ in ours] == [t for t, _, _ in theirs]
+    back = load_bag(tmp_path / 'gapped', rate=30.0)
+    for original, loaded in zip(MOTIONS, back):
+        np.testing.assert_array_equal(loaded.positions, original.positions)
+    # within a take, the payloads are write_bag's but for the header stamp
+    typ = typestore()
+    for (topic, _, a), (_, _, b) in zip(ours, theirs):
+        if topic == JOINT_TOPIC:
+            ma, mb = (typ.deserialize_cdr(x, JOINT_TYPE) for x in (a, b))
+            np.testing.assert_array_equal(ma.position, mb.position)
+            np.testing.assert_array_equal(ma.velocity, mb.velocity)
+        else:
+            assert a == b
+    # gap 0 through the tool is write_bag itself
+    assert mocap2bag.main.__doc__ and mocap2bag.parser().parse_args(
+        ['x', '--out', 'y']).gap == 0.0
+
+
+def test_mocap2bag_gap_option(tmp_path, capsys):
+    (tmp_path / 'asf').mkdir()
+    shutil.copy(FIXTURES / 'tiny.asf', tmp_path / 'asf' / 'tiny.asf')
+    (tmp_path / 'bend').mkdir()
+    for name in ('tiny_a.amc', 'tiny_b.amc'):
+        shutil.copy(FIXTURES / 'tiny_still.amc', tmp_path / 'bend' / name)
+    assert mocap2bag.main([str(tmp_path / 'bend'), '--out', str(tmp_path / 'b'),
+                           '--gap', '2']) == 0
+    assert '2 s between takes' in capsys.readouterr().out
+    first, second = read_takes(tmp_path / 'b')
+    assert second['start_ns'] - first['end_ns'] == 2_000_000_000
+    with pytest.raises(SystemExit):
+        mocap2bag.main([str(tmp_path / 'bend'), '--out', str(tmp_path / 'c'), '--gap', '-1'])

@@ -174,3 +174,31 @@ def test_missing_bag_is_a_clear_error_without_traceback(tmp_path):
     code, _, err = finish(replay(tmp_path / 'nope'))
     assert code == 1 and 'replay: error' in err and 'no such bag' in err
     assert 'Traceback' not in err
+
+
+def test_wait_subscribers_is_one_count_or_a_count_per_topic():
+    from fhmm_ros.tools.replay import wait_counts
+    assert wait_counts(['2']) == 2
+    assert wait_counts(['/joint_states=2', '/ground_truth/label=1']) == {
+        '/joint_states': 2, '/ground_truth/label': 1}
+    for bad in (['x'], ['/joint_states=-1'], ['=3'], ['1', '2']):
+        with pytest.raises(Exception):
+            wait_counts(bad)
+
+
+def test_waiting_per_topic_holds_the_start_for_the_topic_named(bag, listener):
+    path, recorded, _ = bag
+    labels = [raw for topic, _, raw in recorded if topic == LABEL_TOPIC]
+    sub = listener((LABEL_TOPIC,))   # no joint_states subscriber: that topic is not waited for
+    proc = replay(path, '--wait-subscribers', f'{LABEL_TOPIC}=1', '--wait-timeout', '20')
+    got = sub.wait_for(LABEL_TOPIC, len(labels), timeout=40)
+    code, _, err = finish(proc)
+    assert code == 0, err
+    assert got == len(labels) and unpadded(sub.received[LABEL_TOPIC], labels)
+    assert 'without enough subscribers' not in err
+
+
+def test_waiting_for_a_topic_the_bag_lacks_is_a_clear_error(bag):
+    path, _, _ = bag
+    code, _, err = finish(replay(path, '--wait-subscribers', '/nope=1'))
+    assert code == 1 and "topics ['/nope']" in err and 'Traceback' not in err

@@ -5,10 +5,23 @@ Samples arrive at any rate with their stamps; they are interpolated onto the lib
 frame grid (model rate, from the first sample of a segment), each grid frame goes through
 the core's BankScorer, and a Recognition reports every model's log-likelihood per frame.
 A stamp jump longer than gap_s (or end_segment()) closes a segment; a stamp that does not
-increase is refused, unless it lies more than gap_s back (the source restarted: start
-over). Everything here is O(1) per sample: the models' filters are incremental and the
-resampler keeps one previous sample.
+increase is refused, unless it lies more than gap_s back, or the stream was declared over
+(end_stream(), e.g. after a silence): then the source restarted and the stream starts over.
+
+Scores and the unknown threshold: a library may carry a calibration record (see
+calibration()): a per-model offset added to each log-likelihood per frame before models are
+compared (a broad model stops winning every poor fit), and a threshold per mode on that
+calibrated score. threshold=None takes the library's; offsets=None the library's.
+
+Segment boundaries: 'gap' (stamp gaps, silences and end_segment() only) or 'labels': a
+sliding window (window_s) also runs, and when its label changes to another one that holds
+for hold_s, the segment is cut `lag` frames before the change (a window label changes about
+half a window after the motion does). To cut in the past, the segment scorer runs behind the
+stream by a bounded delay (hold + lag frames); results come that much later. Everything here
+is O(1) per sample: the models' filters are incremental, the resampler keeps one previous
+sample and the delay line is bounded.
 """
+import collections
 from dataclasses import dataclass
 import math
 
@@ -17,6 +30,8 @@ import numpy as np
 
 UNKNOWN = 'unknown'
 MODES = ('window', 'segment')
+BOUNDARIES = ('gap', 'labels')
+RECORD = 'recognition'   # the library index record holding the calibration
 
 
 class Rejected(ValueError):
@@ -37,21 +52,41 @@ class Recognition:
     frames: int
     label: str                     # the winner, or UNKNOWN below the threshold
     stamp: float                   # seconds, of the last sample used
+    scores: np.ndarray = None      # (n_models,) calibrated: log P / frames + offsets
+    start: float = None            # seconds, of the first frame scored
 
     @property
     def best(self):
         """Return the highest-scoring label, whatever the threshold."""
-        return self.labels[int(np.argmax(self.log_likelihoods))]
+        values = self.log_likelihoods if self.scores is None else self.scores
+        return self.labels[int(np.argmax(values))]
 
 
-def decide(labels, log_p, frames, threshold, stamp):
+def calibration(library):
+    """
+    Return (offsets (n_models,), {mode: threshold}) from a library's 'recognition' record.
+
+    No record: zero offsets and no thresholds. Offsets of labels the record does not list
+    are 0 (a model added later is not calibrated).
+    """
+    record = dict(getattr(library, 'records', {}).get(RECORD) or {})
+    given = record.get('offsets') or {}
+    offsets = np.array([float(given.get(label, 0.0)) for label in library.labels])
+    thresholds = {k: float(v) for k, v in (record.get('threshold') or {}).items()
+                  if k in MODES}
+    return offsets, thresholds
+
+
+def decide(labels, log_p, frames, threshold, stamp, offsets=None, start=None):
     """Turn total log-likelihoods over `frames` frames into a Recognition."""
     per_frame = np.asarray(log_p, dtype=float) / max(int(frames), 1)
+    scores = per_frame if offsets is None else per_frame + offsets
     shifted = np.exp(np.asarray(log_p, dtype=float) - np.max(log_p))
     posterior = shifted / shifted.sum()
-    best = int(np.argmax(per_frame))
-    label = labels[best] if per_frame[best] >= threshold else UNKNOWN
-    return Recognition(tuple(labels), per_frame, posterior, int(frames), label, float(stamp))
+    best = int(np.argmax(scores))
+    label = labels[best] if scores[best] >= threshold else UNKNOWN
+    return Recognition(tuple(labels), per_frame, posterior, int(frames), label, float(stamp),
+                       scores, None if start is None else float(start))
 
 
 class StreamRecognizer:
@@ -60,28 +95,45 @@ class StreamRecognizer:
 
     mode 'window': the last window_s seconds, chains entered in any state; 'segment':
     everything since the segment opened, from the models' start states. push() returns the
-    Recognition of a segment it closed (segment mode, on a stamp gap), else None; current()
-    gives the running Recognition, or None until min_duration_s has been scored.
+    Recognition of a segment it closed (segment mode), else None; current() gives the
+    running Recognition, or None until min_duration_s has been scored.
     """
 
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
-                 min_duration_s=0.5, threshold=-math.inf):
+                 min_duration_s=0.5, threshold=None, offsets=None, boundaries='gap',
+                 hold_s=0.3, lag_s=None):
         if mode not in MODES:
             raise ValueError(f'mode must be one of {MODES}, got {mode!r}')
-        if not window_s > 0 or not gap_s > 0 or not min_duration_s >= 0:
-            raise ValueError('window_s and gap_s must be positive, min_duration_s >= 0')
+        if boundaries not in BOUNDARIES:
+            raise ValueError(f'boundaries must be one of {BOUNDARIES}, got {boundaries!r}')
+        if not window_s > 0 or not gap_s > 0 or not min_duration_s >= 0 or not hold_s > 0:
+            raise ValueError('window_s, gap_s and hold_s must be positive, min_duration_s >= 0')
         self.labels = tuple(library.labels)
         self.rate = float(library.rate_hz)
         self.mode = mode
         self.gap_s = float(gap_s)
         self.min_duration_s = float(min_duration_s)
-        self.threshold = float(threshold)
-        self.window = max(1, int(round(window_s * self.rate))) if mode == 'window' else None
-        self._bank = BankScorer([m.model for m in library], window=self.window,
-                                n_filters=n_filters)
+        lib_offsets, lib_thresholds = calibration(library)
+        self.offsets = lib_offsets if offsets is None else np.asarray(offsets, dtype=float)
+        if self.offsets.shape != (len(self.labels),) or not np.all(np.isfinite(self.offsets)):
+            raise ValueError(f'offsets must be {len(self.labels)} finite numbers')
+        self.threshold = float(lib_thresholds.get(mode, -math.inf) if threshold is None
+                               else threshold)
+        window = max(1, int(round(window_s * self.rate)))
+        self.window = window if mode == 'window' else None
+        self.boundaries = boundaries if mode == 'segment' else 'gap'
+        models = [m.model for m in library]
+        self._bank = BankScorer(models, window=self.window, n_filters=n_filters)
+        self._labeller = None
+        if self.boundaries == 'labels':
+            self._labeller = BankScorer(models, window=window, n_filters=n_filters)
+            self.hold = max(1, int(round(hold_s * self.rate)))
+            self.lag = int(round(window / 2 if lag_s is None else lag_s * self.rate))
+            self.delay = self.hold + self.lag
         self.frames_scored = 0
         self.restarts = 0
         self._last_stamp = None
+        self._stream_over = False
         self._open()
 
     # -- segments ----------------------------------------------------------------------------
@@ -92,6 +144,14 @@ class StreamRecognizer:
         self._prev = None        # (stamp, y) of the previous sample
         self._log_p = None
         self._n = 0              # frames in the current window / segment
+        self._first = 0          # grid index of the segment's first frame
+        if self._labeller is not None:
+            self._labeller.reset()
+            self._pending = collections.deque()   # grid frames not yet in the segment bank
+            self._fed = 0                         # grid index of the next frame to feed
+            self._current_label = None            # the window label the segment stands for
+            self._run_label, self._run_start = None, 0
+            self._cut = None                      # a boundary waiting for the next push
 
     @property
     def min_frames(self):
@@ -100,12 +160,35 @@ class StreamRecognizer:
 
     def end_segment(self):
         """Close the current segment/window; return its Recognition if long enough."""
+        if self._labeller is not None:
+            while self._pending:
+                self._feed()
         result = self._result() if self._n >= self.min_frames else None
         self._open()
         return result
 
+    def end_stream(self):
+        """
+        Close the segment and declare the stream over (the input fell silent).
+
+        The next sample starts a new stream whatever its stamp: a replay restarting from
+        earlier stamps after a silence is accepted (and counted in restarts).
+        """
+        result = self.end_segment()
+        self._stream_over = self._last_stamp is not None
+        return result
+
+    def _stamp_of(self, k):
+        return self._t0 + k / self.rate
+
     def _result(self):
-        return decide(self.labels, self._log_p, self._n, self.threshold, self._prev[0])
+        if self._labeller is not None:
+            stamp, start = self._stamp_of(self._fed - 1), self._stamp_of(self._first)
+        else:
+            start = self._stamp_of(self._k - self._n) if self._t0 is not None else None
+            stamp = self._prev[0]
+        return decide(self.labels, self._log_p, self._n, self.threshold, stamp, self.offsets,
+                      start)
 
     def current(self):
         """Return the running Recognition (window or open segment), or None if too short."""
@@ -115,8 +198,13 @@ class StreamRecognizer:
 
     @property
     def frames(self):
-        """Return the frames in the current window or segment."""
+        """Return the frames in the current window or segment (scored so far)."""
         return self._n
+
+    @property
+    def pending(self):
+        """Return the frames received but not yet in the segment (labels boundaries)."""
+        return len(self._pending) if self._labeller is not None else 0
 
     # -- samples -----------------------------------------------------------------------------
     def push(self, stamp, y):
@@ -124,22 +212,26 @@ class StreamRecognizer:
         Add one sample y (D,) stamped `stamp` seconds; return a closed segment's result or None.
 
         A stamp at or up to gap_s before the previous one raises
-        Rejected('stamp_not_increasing'); one more than gap_s before it means the source
-        restarted (a bag replayed again, a clock reset): the stream starts over from it.
+        Rejected('stamp_not_increasing'); one more than gap_s before it, or any stamp after
+        end_stream(), means the source restarted (a bag replayed again, a clock reset): the
+        stream starts over from it.
         """
         restart = False
         if self._last_stamp is not None and not stamp > self._last_stamp:
-            if self._last_stamp - stamp <= self.gap_s:
+            if self._last_stamp - stamp <= self.gap_s and not self._stream_over:
                 raise Rejected('stamp_not_increasing', f'stamp {stamp:.9f} s is not after the '
                                f'previous {self._last_stamp:.9f} s')
             restart = True
             self.restarts += 1
+        self._stream_over = False
         self._last_stamp = stamp
         closed = None
         if self._prev is not None and (restart or stamp - self._prev[0] > self.gap_s):
             closed = self.end_segment()
             if self.mode == 'window':     # a window just restarts; its results went out live
                 closed = None
+        elif self._labeller is not None and self._cut is not None:
+            closed = self._close_at(self._cut)
         y = np.asarray(y, dtype=float)
         if self._prev is None:
             self._t0, self._k = stamp, 0
@@ -159,6 +251,43 @@ class StreamRecognizer:
                 t_prev, y_prev = self._prev
                 w = (t - t_prev) / (stamp - t_prev)
                 frame = y_prev + w * (y - y_prev)
-            self._log_p, self._n = self._bank.update(frame)
+            if self._labeller is None:
+                self._log_p, self._n = self._bank.update(frame)
+            else:
+                self._label_frame(frame)
             self._k += 1
             self.frames_scored += 1
+
+    # -- automatic boundaries ('labels') -----------------------------------------------------
+    def _feed(self):
+        """Move the oldest pending frame into the segment bank."""
+        self._log_p, self._n = self._bank.update(self._pending.popleft())
+        self._fed += 1
+
+    def _label_frame(self, frame):
+        """Window-label one grid frame; note a boundary; keep the segment `delay` behind."""
+        log_w, n_w = self._labeller.update(frame)
+        self._pending.append(frame)
+        if n_w >= self.min_frames:
+            label = int(np.argmax(log_w / n_w + self.offsets))
+            if label != self._run_label:
+                self._run_label, self._run_start = label, self._k
+            if self._current_label is None:
+                self._current_label = label
+            elif (label != self._current_label and self._cut is None and
+                    self._k - self._run_start + 1 >= self.hold):
+                self._cut = max(self._fed, self._run_start - self.lag, self._first + 1)
+                self._current_label = label
+        while len(self._pending) > self.delay and (self._cut is None or self._fed < self._cut):
+            self._feed()
+
+    def _close_at(self, cut):
+        """Close the segment before grid frame `cut`; the frames after it open the next."""
+        while self._fed < cut:
+            self._feed()
+        result = self._result() if self._n >= self.min_frames else None
+        self._bank.reset()
+        self._log_p, self._n, self._first, self._cut = None, 0, cut, None
+        while len(self._pending) > self.delay:
+            self._feed()
+        return result

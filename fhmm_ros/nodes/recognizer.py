@@ -4,9 +4,11 @@ recognizer: tell which motion of the library a joint-state stream is performing.
 Subscribes joint_states (sensor_msgs/JointState, joints matched by name) and publishes
 ~/label (std_msgs/String: the best model, or "unknown" below `threshold`), ~/log_likelihoods
 (sensor_msgs/JointState used as a stamped name -> value list: name = model labels,
-position = log-likelihood per frame, velocity = posterior probability with equal priors;
-header.stamp = the last input's stamp) and /diagnostics. Service ~/reset (std_srvs/Trigger)
-ends the current segment (segment mode) or clears the window. See docs/ros.md.
+position = log-likelihood per frame, velocity = posterior probability with equal priors,
+effort = calibrated score: log-likelihood per frame + the library's per-model offset, whose
+argmax is the label; header.stamp = the last input's stamp) and /diagnostics. Service
+~/reset (std_srvs/Trigger) ends the current segment (segment mode) or clears the window
+between the last sample received before it and the next one. See docs/ros.md.
 """
 import collections
 import math
@@ -15,7 +17,8 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from fhmm_ros.library import load_library
 from fhmm_ros.nodes import common
-from fhmm_ros.nodes.engine import MODES, Rejected, StreamRecognizer
+from fhmm_ros.nodes.engine import BOUNDARIES, calibration, MODES, RECORD, Rejected, \
+    StreamRecognizer
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
@@ -26,6 +29,8 @@ from std_srvs.srv import Trigger
 # Every reason a JointState can be refused for; each is counted on /diagnostics.
 REASONS = ('length_mismatch', 'duplicate_names', 'missing_joints', 'non_finite',
            'out_of_range', 'stamp_not_increasing', 'internal_error')
+FROM_LIBRARY = -1e9     # threshold default: the library's calibrated one (or never unknown)
+DEFAULT_WINDOW_S = 2.0  # window_s when neither the parameter nor the library gives one
 
 
 class Recognizer(Node):
@@ -39,20 +44,31 @@ class Recognizer(Node):
         p.declare('mode', 'window', f'Recognition mode, one of {MODES}: window = the last '
                   'window_s seconds, sliding; segment = everything since ~/reset or a gap',
                   read_only=True, choices=MODES)
-        p.declare('window_s', 2.0, 'Window length in seconds (window mode)', read_only=True,
-                  low=0.05, high=60.0)
+        p.declare('window_s', 0.0, 'Window length in seconds (window mode; segment mode with '
+                  "boundaries:=labels); 0 = the library's calibrated one, else "
+                  f'{DEFAULT_WINDOW_S:g}', read_only=True, low=0.0, high=60.0)
         p.declare('n_filters', 4, 'Staggered forward filters per model (window mode): the '
                   'window spans window_s * (1 - 1/n_filters) .. window_s', read_only=True,
                   low=1, high=32)
         p.declare('publish_rate_hz', 10.0, 'Window mode: label/likelihood messages per second '
                   'of stream time; 0 = one per model frame', low=0.0, high=1000.0)
-        p.declare('threshold', -100.0, 'Log-likelihood per frame the best model must reach; '
-                  'below it the label is "unknown" (calibrate it to your library)', low=-1e9,
-                  high=1e9)
+        p.declare('threshold', FROM_LIBRARY, 'Calibrated score per frame the best model must '
+                  'reach; below it the label is "unknown". -1e9 (default): the library\'s '
+                  'calibrated threshold for the mode (never unknown if it has none)',
+                  low=-1e9, high=1e9)
         p.declare('min_duration_s', 0.5, 'Stream time scored before a label is published (a '
                   'shorter segment is dropped)', low=0.0, high=60.0)
         p.declare('gap_s', 0.5, 'A stamp jump, or silence on the input, longer than this ends '
                   'the segment (segment mode) or restarts the window', low=0.01, high=3600.0)
+        p.declare('boundaries', 'gap', f'Segment mode: what ends a segment, one of '
+                  f'{BOUNDARIES}: gap = stamp gaps, silences and ~/reset; labels = also a '
+                  'change of the window label that holds for hold_s (a continuous stream)',
+                  read_only=True, choices=BOUNDARIES)
+        p.declare('hold_s', 0.3, 'boundaries:=labels: seconds a new window label must hold '
+                  'before the segment is cut', read_only=True, low=0.01, high=60.0)
+        p.declare('log_period_s', 1.0, 'At most one INFO line per this many seconds of wall '
+                  'time for window label changes (every segment result is logged)',
+                  low=0.0, high=3600.0)
         p.declare('max_abs_position', 20.0, 'Joint positions beyond +-this (rad) are refused '
                   'as out_of_range', low=0.0, high=1e9)
         p.declare('diagnostics_period_s', 1.0, 'Period of /diagnostics reports', read_only=True,
@@ -60,10 +76,15 @@ class Recognizer(Node):
         common.declare_qos(p, 'qos', 'joint_states subscription', 'best_effort', 100)
         self.params = p
         self.library = load_library(p.get('models_dir') or None)
+        record = self.library.records.get(RECORD) or {}
+        self.window_s = p.get('window_s') or float(record.get('window_s', DEFAULT_WINDOW_S))
         self.engine = StreamRecognizer(
-            self.library, mode=p.get('mode'), window_s=p.get('window_s'),
+            self.library, mode=p.get('mode'), window_s=self.window_s,
             n_filters=p.get('n_filters'), gap_s=p.get('gap_s'),
-            min_duration_s=p.get('min_duration_s'), threshold=p.get('threshold'))
+            min_duration_s=p.get('min_duration_s'), threshold=self._threshold(p.get('threshold')),
+            boundaries=p.get('boundaries'), hold_s=p.get('hold_s'))
+        self.log_period = p.get('log_period_s')
+        self._logged_label, self._logged_at = None, -math.inf
         self.max_abs = p.get('max_abs_position')
         self.period = self._period(p.get('publish_rate_hz'))
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -86,11 +107,20 @@ class Recognizer(Node):
         self.srv_reset = self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_timer(min(0.1, p.get('gap_s') / 2), self._check_silence)
         self.create_timer(p.get('diagnostics_period_s'), self._publish_diagnostics)
+        calibrated = 'calibrated' if record else 'no calibration record'
         self.get_logger().info(
             f'{len(self.library)} models ({", ".join(self.library.labels)}) at '
-            f'{self.library.rate_hz:g} Hz from {self.library.path}; mode {p.get("mode")}')
+            f'{self.library.rate_hz:g} Hz from {self.library.path} ({calibrated}); mode '
+            f'{p.get("mode")}, window {self.window_s:g} s, threshold {self.engine.threshold:.4g}'
+            + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else ''))
 
     # -- parameters --------------------------------------------------------------------------
+    def _threshold(self, value):
+        """Return the engine threshold for a parameter value (FROM_LIBRARY: the library's)."""
+        if value > FROM_LIBRARY:
+            return float(value)
+        return calibration(self.library)[1].get(self.params.get('mode'), -math.inf)
+
     @staticmethod
     def _period(rate):
         return 0.0 if rate <= 0 else 1.0 / rate
@@ -98,11 +128,13 @@ class Recognizer(Node):
     def _on_set_parameters(self, params):
         for param in params:
             if param.name == 'threshold':
-                self.engine.threshold = float(param.value)
+                self.engine.threshold = self._threshold(float(param.value))
             elif param.name == 'publish_rate_hz':
                 self.period = self._period(float(param.value))
             elif param.name == 'min_duration_s':
                 self.engine.min_duration_s = float(param.value)
+            elif param.name == 'log_period_s':
+                self.log_period = float(param.value)
             elif param.name == 'gap_s':
                 self.engine.gap_s = float(param.value)
             elif param.name == 'max_abs_position':
@@ -183,14 +215,30 @@ class Recognizer(Node):
         scores.name = list(result.labels)
         scores.position = [float(v) for v in result.log_likelihoods]
         scores.velocity = [float(v) for v in result.posterior]
+        scores.effort = [float(v) for v in (result.log_likelihoods if result.scores is None
+                                            else result.scores)]
         self.pub_scores.publish(scores)
         self.pub_label.publish(String(data=result.label))
         self.stats.published += 1
+        self._log_result(result)
+
+    def _log_result(self, result):
+        """INFO per segment result; per window label change, at most one per log_period_s."""
+        if self.engine.mode == 'segment':
+            start = '' if result.start is None else f'{result.start:.2f} .. '
+            self.get_logger().info(f'segment {start}{result.stamp:.2f} s: {result.label} '
+                                   f'({result.frames} frames, best {result.best} '
+                                   f'{float(np.max(result.scores)):.3g}/frame)')
+            return
+        now = time.monotonic()
+        if result.label != self._logged_label and now - self._logged_at >= self.log_period:
+            self.get_logger().info(f'window at {result.stamp:.2f} s: {result.label}')
+            self._logged_label, self._logged_at = result.label, now
 
     # -- segment ends ------------------------------------------------------------------------
-    def _end_segment(self):
+    def _end_segment(self, silence=False):
         """Close the segment (segment mode: publish it) or clear the window."""
-        closed = self.engine.end_segment()
+        closed = self.engine.end_stream() if silence else self.engine.end_segment()
         self._last_publish = -math.inf
         if closed is not None and self.engine.mode == 'segment':
             self._publish(closed, self._last_stamp_msg)
@@ -199,10 +247,10 @@ class Recognizer(Node):
 
     def _check_silence(self):
         try:
-            if self._last_rx is None or self.engine.frames == 0:
+            if self._last_rx is None or (self.engine.frames == 0 and not self.engine.pending):
                 return
             if time.monotonic() - self._last_rx > self.engine.gap_s:
-                self._end_segment()
+                self._end_segment(silence=True)
         except Exception as exc:
             self.get_logger().error(f'silence check failed: {exc}', throttle_duration_sec=5.0)
 

@@ -2,13 +2,19 @@
 Play a rosbag2 on its topics with the recorded timing: `ros2 bag play` for machines without it.
 
     python -m fhmm_ros.tools.replay BAG [--rate-scale 1.0] [--loop] [--topics T ...]
-        [--wait-subscribers N] [--wait-timeout S] [--delay S]
+        [--wait-subscribers N | --wait-subscribers TOPIC=N ...] [--wait-timeout S]
+        [--delay S]
 
 Messages are published as the CDR bytes stored in the bag (no decoding), on their recorded
 topics, in bag-time order, each at start + (t - t_first) / rate_scale on the monotonic clock.
 QoS: reliable, volatile, keep-last 100 on every topic. --wait-subscribers holds the start until
 each topic has that many subscribers (up to --wait-timeout s), so none misses the first
-messages. Ctrl-C, SIGINT and SIGTERM stop playback cleanly (exit status 0).
+messages: N for every topic, or per topic, e.g. --wait-subscribers /joint_states=2
+--wait-subscribers /ground_truth/label=1 (topics not named are not waited for). A publisher
+learns of a subscriber before that subscriber has matched it, and a best-effort subscriber
+drops what arrives before it has (the recognizer's joint_states default): for those, add --delay 1
+(a second for discovery to finish on both sides). Ctrl-C, SIGINT and SIGTERM stop playback
+cleanly (exit status 0).
 """
 import argparse
 import importlib
@@ -75,14 +81,26 @@ class BagReplayer(Node):
                     message_class(c.msgtype), c.topic, QOS)
 
     def wait_for_subscribers(self, count, timeout, stop):
-        """Block until every topic has `count` subscribers, the timeout passes, or stop."""
+        """
+        Block until each topic has its subscribers, the timeout passes, or stop.
+
+        count: one int for every topic, or {topic: int} (topics not named: no wait).
+        """
+        counts = count if isinstance(count, dict) else dict.fromkeys(self._by_topic, count)
+        unknown = sorted(set(counts) - set(self._by_topic))
+        if unknown:
+            raise ReplayError(f'--wait-subscribers names topics {unknown} this replay does not '
+                              f'publish ({sorted(self._by_topic)})')
         deadline = time.monotonic() + timeout
         while not stop.is_set():
-            lacking = [t for t, p in self._by_topic.items() if p.get_subscription_count() < count]
+            lacking = {t: n for t, n in counts.items()
+                       if self._by_topic[t].get_subscription_count() < n}
             if not lacking:
                 return True
             if time.monotonic() > deadline:
-                self.get_logger().warning(f'starting without {count} subscriber(s) on {lacking}')
+                self.get_logger().warning('starting without enough subscribers: ' + ', '.join(
+                    f'{t} has {self._by_topic[t].get_subscription_count()} of {n}'
+                    for t, n in sorted(lacking.items())))
                 return False
             stop.wait(0.02)
         return False
@@ -118,6 +136,29 @@ class BagReplayer(Node):
             publisher.wait_for_all_acked(Duration(seconds=timeout))
 
 
+def wait_counts(items):
+    """Parse --wait-subscribers: ['N'] -> N; ['TOPIC=N', ...] -> {TOPIC: N}."""
+    if len(items) == 1 and '=' not in items[0]:
+        return _count(items[0])
+    counts = {}
+    for item in items:
+        topic, sep, n = item.rpartition('=')
+        if not sep or not topic:
+            raise argparse.ArgumentTypeError(f'expected N or TOPIC=N, got {item!r}')
+        counts[topic] = _count(n)
+    return counts
+
+
+def _count(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected a subscriber count, got {text!r}') from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f'a subscriber count must be >= 0, got {value}')
+    return value
+
+
 def parser():
     """Build the command-line parser."""
     p = argparse.ArgumentParser(prog='replay', description='Publish a rosbag2 on its topics '
@@ -127,8 +168,9 @@ def parser():
                    help='playback speed factor (2 = twice as fast; default 1)')
     p.add_argument('--loop', action='store_true', help='play again from the start until stopped')
     p.add_argument('--topics', nargs='+', metavar='TOPIC', help='only these topics')
-    p.add_argument('--wait-subscribers', type=int, default=0, metavar='N',
-                   help='before starting, wait until each topic has N subscribers (default 0)')
+    p.add_argument('--wait-subscribers', action='append', metavar='N|TOPIC=N',
+                   help='before starting, wait until each topic has N subscribers, or TOPIC '
+                   'has N (repeat the option per topic); default 0')
     p.add_argument('--wait-timeout', type=float, default=10.0, metavar='S',
                    help='give up waiting for subscribers after S seconds (default 10)')
     p.add_argument('--delay', type=float, default=0.0, metavar='S',
@@ -139,6 +181,10 @@ def parser():
 def main(argv=None):
     """Replay a bag; exit status 0 when done or stopped by a signal, 1 on a bad bag."""
     args = parser().parse_args(argv)
+    try:
+        args.wait_subscribers = wait_counts(args.wait_subscribers or ['0'])
+    except argparse.ArgumentTypeError as exc:
+        parser().error(f'--wait-subscribers: {exc}')
     if not args.rate_scale > 0:
         parser().error(f'--rate-scale must be positive, got {args.rate_scale}')
     stop = threading.Event()

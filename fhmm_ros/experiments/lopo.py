@@ -1,0 +1,555 @@
+"""
+Leave-one-performer-out (LOPO): recognise people the library has never seen.
+
+Folds: train on every performer but one (HDM05: bd, bk, dg), test on every take of the one
+left out. Per fold and setting this measures per-take accuracy (classify: the whole take,
+model start states), per-class accuracy, confusions, and the stream figures: the held-out
+performer's takes concatenated in a seeded shuffled order into one continuous 30 Hz stream,
+scored by the recognizer node's own engine (fhmm_ros.nodes.engine) in window mode (a result
+every publish period, counted from 1 s into each take) and in segment mode with automatic
+boundaries (per-segment accuracy, boundary error).
+
+Settings are chosen without the test takes (nested): for an outer fold, each candidate is
+scored by the inner LOPO on the training performers only (train on one, test on the other),
+and the per-model offsets and unknown thresholds are calibrated on those inner held-out
+scores as well. The default library's calibration comes from the outer folds' held-out
+scores (its performers are all of them).
+
+Training goes through train_models() only, so it can be re-pointed to another training
+layer in one place. Fold libraries are cached by a hash of (settings, training takes and
+their frames) in a cache folder: a changed retargeting or setting trains afresh.
+"""
+from dataclasses import asdict, dataclass
+import hashlib
+import json
+import math
+import pathlib
+import re
+
+from fhmm_ros.library import load_library
+from fhmm_ros.nodes.engine import StreamRecognizer, UNKNOWN
+import numpy as np
+from scipy.optimize import minimize
+
+PERFORMER = re.compile(r'HDM_([A-Za-z0-9]+)_')
+NORMALISERS = ('none', 'median', 'logistic')
+FROM_S = 1.0              # a window result counts from this far into a take
+PUBLISH_RATE_HZ = 10.0    # window results per second of stream (the node's default)
+UNKNOWN_QUANTILE = 0.02   # the threshold lets this share of held-out library results pass
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How a fold library is trained (the arguments of fhmm_ros.tools.train)."""
+
+    kind: str = 'fhmm'
+    chains: int = 2
+    states: int = 15
+    iterations: int = 100
+    min_covar: float = 1e-3
+    seed: int = 0
+    topology: str = 'left-to-right'
+
+    @property
+    def name(self):
+        """Return a short name, e.g. FHMM 2x15 floor 0.03."""
+        shape = f'FHMM {self.chains}x{self.states}' if self.kind == 'fhmm' else \
+            f'HMM-{self.states}'
+        return f'{shape} floor {self.min_covar:g}'
+
+    def train_arguments(self):
+        """Return the command-line arguments of `train` giving these settings."""
+        args = ['--model', self.kind, '--states', str(self.states), '--iterations',
+                str(self.iterations), '--seed', str(self.seed), '--topology', self.topology,
+                '--min-covar', f'{self.min_covar:g}', '--short-takes', 'skip']
+        if self.kind == 'fhmm':
+            args[2:2] = ['--chains', str(self.chains)]
+        return args
+
+
+def parse_settings(text):
+    """Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1' (iterations and seed from the caller)."""
+    match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE+-]+)', text.strip())
+    if not match:
+        raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03 or hmm:15@0.1')
+    kind, chains, states, floor = match.groups()
+    if kind == 'fhmm' and chains is None:
+        raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
+    return {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
+            'min_covar': float(floor)}
+
+
+# -- data -------------------------------------------------------------------------------------
+def performer_of(name):
+    """Return the performer of a take from its file name (HDM_bd_... -> bd)."""
+    match = PERFORMER.search(str(name))
+    if not match:
+        raise ValueError(f'take {name!r}: no performer in its name (expected HDM_<who>_)')
+    return match.group(1)
+
+
+def load_takes(root, rate=30.0):
+    """Load a dataset as a list of (label, take name, performer, (T, D) positions)."""
+    from fhmm_ros.tools import train
+    out = []
+    for label, motions in sorted(train.dataset_motions(root, rate).items()):
+        for m in motions:
+            name = train.take_name(m)
+            out.append((label, name, performer_of(name), np.asarray(m.positions), m))
+    return out
+
+
+def performers(takes):
+    """Return the performers of the takes, sorted."""
+    return sorted({t[2] for t in takes})
+
+
+def select(takes, who):
+    """Return the takes of the performers in `who`."""
+    return [t for t in takes if t[2] in set(who)]
+
+
+def fingerprint(settings, takes):
+    """Hash of settings and training takes (names and frames): the cache key of a library."""
+    h = hashlib.sha256(json.dumps(asdict(settings), sort_keys=True).encode())
+    for label, name, _, X, _ in sorted(takes, key=lambda t: (t[0], t[1])):
+        h.update(f'{label}/{name}/{X.shape}'.encode())
+        h.update(np.ascontiguousarray(X, dtype=np.float64).tobytes())
+    return h.hexdigest()[:16]
+
+
+# -- training (the one place that calls the training layer) ----------------------------------
+def train_models(takes, settings, out, jobs=1):
+    """Train one model per label on takes with settings; save and return the Library."""
+    from fhmm_ros.tools import train
+    data = {}
+    for label, name, _, _, motion in takes:
+        data.setdefault(label, []).append((name, motion))
+    return train.train_library(
+        data, out, kind=settings.kind, chains=settings.chains, states=settings.states,
+        topology=settings.topology, iterations=settings.iterations, tol=None,
+        seed=settings.seed, jobs=jobs, short_takes='skip', min_covar=settings.min_covar,
+        progress=False, data_name='HDM05 (LOPO fold)',
+        description=f'LOPO fold library: {settings.name}, performers '
+        f'{", ".join(performers(takes))}')
+
+
+def fold_library(takes, settings, cache, jobs=1):
+    """Return the library trained on takes with settings, from the cache when it is there."""
+    folder = pathlib.Path(cache) / f'{settings.kind}-{fingerprint(settings, takes)}'
+    if (folder / 'index.yaml').is_file():
+        return load_library(folder)
+    return train_models(takes, settings, folder, jobs=jobs)
+
+
+# -- scoring ----------------------------------------------------------------------------------
+def take_scores(lib, takes):
+    """Return (n_takes, n_models) log-likelihood per frame of every take under every model."""
+    with np.errstate(all='ignore'):
+        return np.array([[m.model.score(t[3]) / len(t[3]) for m in lib] for t in takes])
+
+
+def fit_offsets(scores, truth, kind):
+    """
+    Per-model offsets added to the scores (n, M) before the argmax, from held-out scores.
+
+    'median': minus each model's median score on its own class's takes; 'logistic': the
+    biases of a multinomial logistic regression (one shared scale) maximising the held-out
+    likelihood of the true labels; 'none': zeros.
+    """
+    n, M = scores.shape
+    if kind == 'none':
+        return np.zeros(M)
+    if kind == 'median':
+        return np.array([-np.median(scores[truth == m, m]) if np.any(truth == m) else 0.0
+                         for m in range(M)])
+    if kind != 'logistic':
+        raise ValueError(f'normaliser must be one of {NORMALISERS}, got {kind!r}')
+    S = np.clip(scores, -1e4, None)
+    S = S - S.max(axis=1, keepdims=True)
+
+    def loss(params):
+        a, b = math.exp(params[0]), params[1:]
+        Z = a * S + b
+        Z = Z - Z.max(axis=1, keepdims=True)
+        log_p = Z - np.log(np.exp(Z).sum(axis=1, keepdims=True))
+        return -log_p[np.arange(n), truth].mean() + 1e-3 * np.sum(b * b)
+
+    best = minimize(loss, np.zeros(M + 1), method='L-BFGS-B')
+    b = best.x[1:] / math.exp(best.x[0])
+    return b - b.mean()
+
+
+def stream_order(n, seed):
+    """Return a seeded shuffled order of n takes."""
+    return np.random.default_rng(int(seed)).permutation(n)
+
+
+def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, seed=0,
+               labels=None, **engine_options):
+    """
+    Stream takes back to back (seeded shuffled order) through the engine; score its results.
+
+    Returns a dict: window mode 'results' [(stamp, take index, label)] at PUBLISH_RATE_HZ;
+    segment mode 'segments' [(start, end, label)] with boundaries from the window labels,
+    and 'bounds' [(start, end, label)] of the takes in stream order.
+    """
+    rate = lib.rate_hz
+    order = stream_order(len(takes), seed)
+    engine = StreamRecognizer(lib, mode=mode, window_s=window_s, min_duration_s=0.5,
+                              threshold=threshold, offsets=offsets,
+                              boundaries='labels' if mode == 'segment' else 'gap',
+                              **engine_options)
+    bounds, results, segments = [], [], []
+    k, last_publish = 0, -math.inf
+    for i in order:
+        X = takes[i][3]
+        bounds.append((k / rate, (k + len(X)) / rate, takes[i][0], int(i)))
+        for y in X:
+            stamp = k / rate
+            closed = engine.push(stamp, y)
+            if closed is not None:
+                segments.append((closed.start, closed.stamp + 1 / rate, closed.label))
+            if mode == 'window' and stamp - last_publish >= 1 / PUBLISH_RATE_HZ - 1e-9:
+                result = engine.current()
+                if result is not None:
+                    results.append((stamp, len(bounds) - 1, result.label))
+                    last_publish = stamp
+            k += 1
+    closed = engine.end_segment()
+    if closed is not None and mode == 'segment':
+        segments.append((closed.start, closed.stamp + 1 / rate, closed.label))
+    return {'bounds': bounds, 'results': results, 'segments': segments}
+
+
+def window_figures(stream, from_s=FROM_S):
+    """Share of window results right, counting results from from_s into each take."""
+    counted = [(label, stream['bounds'][j][2]) for stamp, j, label in stream['results']
+               if stamp >= stream['bounds'][j][0] + from_s - 1e-9]
+    right = sum(a == b for a, b in counted)
+    unknown = sum(a == UNKNOWN for a, _ in counted)
+    return {'results': len(counted), 'right': right, 'unknown': unknown,
+            'accuracy': right / max(len(counted), 1)}
+
+
+def _overlap(a0, a1, b0, b1):
+    return max(0.0, min(a1, b1) - max(a0, b0))
+
+
+def segment_figures(stream):
+    """
+    Return the segment-mode figures of a stream.
+
+    Per-segment accuracy (truth: the take label covering most of a segment), per-take
+    accuracy (the segment covering most of a take) and boundary errors (true boundaries
+    between takes of different labels, to the nearest detected boundary).
+    """
+    bounds, segs = stream['bounds'], stream['segments']
+    seg_right = 0
+    frame_right = frame_all = 0.0
+    for s0, s1, label in segs:
+        cover = {}
+        for b0, b1, truth, _ in bounds:
+            cover[truth] = cover.get(truth, 0.0) + _overlap(s0, s1, b0, b1)
+        seg_right += label == max(cover, key=cover.get)
+        frame_right += cover.get(label, 0.0)
+        frame_all += s1 - s0
+    take_right = 0
+    for b0, b1, truth, _ in bounds:
+        best = max(segs, key=lambda s: _overlap(s[0], s[1], b0, b1)) if segs else None
+        take_right += best is not None and best[2] == truth
+    cuts = [s[0] for s in segs[1:]]
+    true_cuts = [bounds[j][0] for j in range(1, len(bounds)) if bounds[j][2] != bounds[j - 1][2]]
+    errors = [min(abs(c - t) for c in cuts) if cuts else math.inf for t in true_cuts]
+    return {'segments': len(segs), 'segments_right': seg_right,
+            'segment_accuracy': seg_right / max(len(segs), 1),
+            'time_accuracy': frame_right / max(frame_all, 1e-9),
+            'takes': len(bounds), 'takes_right': take_right,
+            'take_accuracy': take_right / max(len(bounds), 1),
+            'true_boundaries': len(true_cuts),
+            'boundary_error_median_s': float(np.median(errors)) if errors else 0.0,
+            'boundary_within_0.5s': float(np.mean(np.array(errors) <= 0.5)) if errors else 1.0}
+
+
+def stream_scores(lib, takes, offsets, window_s=2.0, seed=0):
+    """Return the best calibrated score of every window result from from 1 s into a take."""
+    engine = StreamRecognizer(lib, mode='window', window_s=window_s, min_duration_s=0.5,
+                              offsets=offsets)
+    best, k = [], 0
+    period = int(round(lib.rate_hz / PUBLISH_RATE_HZ))
+    for i in stream_order(len(takes), seed):
+        for j, y in enumerate(takes[i][3]):
+            engine.push(k / lib.rate_hz, y)
+            k += 1
+            if j >= FROM_S * lib.rate_hz and k % period == 0 and engine.current() is not None:
+                best.append(float(np.max(engine.current().scores)))
+    return np.array(best)
+
+
+# -- calibration ------------------------------------------------------------------------------
+def _accuracy(scores, truth, offsets):
+    return float(np.mean(np.argmax(scores + offsets, axis=1) == truth))
+
+
+def _threshold(best, quantile=UNKNOWN_QUANTILE):
+    """Return the calibrated-score quantile letting 1 - quantile of `best` through."""
+    return float(np.quantile(best, quantile)) if len(best) else -math.inf
+
+
+def heldout(takes, settings, cache, jobs=1, window_s=2.0, seed=0):
+    """
+    LOPO over the performers of takes: per fold, the held-out scores and truths.
+
+    Returns [{'test': performer, 'lib': Library, 'scores': (n, M), 'truth': (n,),
+    'takes': [...]}] with truths as library column indices.
+    """
+    folds = []
+    for who in performers(takes):
+        train = [t for t in takes if t[2] != who]
+        test = [t for t in takes if t[2] == who]
+        lib = fold_library(train, settings, cache, jobs)
+        truth = np.array([lib.labels.index(t[0]) for t in test])
+        folds.append({'test': who, 'lib': lib, 'scores': take_scores(lib, test),
+                      'truth': truth, 'takes': test})
+    return folds
+
+
+def calibrate(folds, normaliser, window_s=2.0, seed=0):
+    """
+    Offsets and thresholds from held-out folds (every fold's scores pooled).
+
+    Returns {'offsets': (M,), 'threshold': {'segment': x, 'window': y},
+    'crossfit_accuracy': accuracy of each fold with offsets fitted on the other folds}.
+    """
+    scores = np.concatenate([f['scores'] for f in folds])
+    truth = np.concatenate([f['truth'] for f in folds])
+    offsets = fit_offsets(scores, truth, normaliser)
+    cross = []
+    for i, f in enumerate(folds):
+        others = [g for j, g in enumerate(folds) if j != i]
+        if not others:
+            continue
+        o = fit_offsets(np.concatenate([g['scores'] for g in others]),
+                        np.concatenate([g['truth'] for g in others]), normaliser)
+        cross.append(_accuracy(f['scores'], f['truth'], o))
+    window_best = np.concatenate([stream_scores(f['lib'], f['takes'], offsets, window_s, seed)
+                                  for f in folds])
+    seg_best = np.max(scores + offsets, axis=1)
+    return {'offsets': offsets,
+            'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best)},
+            'crossfit_accuracy': float(np.mean(cross)) if cross else math.nan}
+
+
+# -- one outer fold ---------------------------------------------------------------------------
+def confusion(truth, predicted, labels):
+    """Return {true label: {predicted label: count}} (predicted may be unknown)."""
+    out = {}
+    for t, p in zip(truth, predicted):
+        row = out.setdefault(labels[t], {})
+        row[p] = row.get(p, 0) + 1
+    return out
+
+
+def evaluate_outer(lib, test, calib, window_s=2.0, seed=0, leave_out=True):
+    """Score the held-out performer's takes with a fold library and its calibration."""
+    labels = lib.labels
+    offsets, thr = calib['offsets'], calib['threshold']
+    truth = np.array([labels.index(t[0]) for t in test])
+    scores = take_scores(lib, test)
+    calibrated = scores + offsets
+    predicted = [labels[i] for i in np.argmax(calibrated, axis=1)]
+    with_unknown = [p if calibrated[k].max() >= thr['segment'] else UNKNOWN
+                    for k, p in enumerate(predicted)]
+    out = {'takes': len(test), 'take_right': int(np.sum(np.argmax(calibrated, 1) == truth)),
+           'take_right_raw': int(np.sum(np.argmax(scores, 1) == truth)),
+           'false_unknown_takes': int(sum(p == UNKNOWN for p in with_unknown)),
+           'per_class': {}, 'confusion': confusion(truth, predicted, labels)}
+    for m, label in enumerate(labels):
+        sel = truth == m
+        out['per_class'][label] = [int(np.sum(np.argmax(calibrated[sel], 1) == m)),
+                                   int(np.sum(sel))]
+    window = run_stream(lib, test, 'window', offsets, -math.inf, window_s, seed)
+    out['window'] = window_figures(window)
+    window_t = run_stream(lib, test, 'window', offsets, thr['window'], window_s, seed)
+    out['window_thresholded'] = window_figures(window_t)
+    segment = run_stream(lib, test, 'segment', offsets, -math.inf, window_s, seed)
+    out['segment'] = segment_figures(segment)
+    if leave_out:
+        out['leave_class_out'] = leave_class_out(lib, test, offsets, thr, window_s, seed)
+    return out
+
+
+def leave_class_out(lib, test, offsets, thr, window_s=2.0, seed=0):
+    """
+    Motions outside the library: drop each class's model, present that class's takes.
+
+    Returns counts of takes (segment threshold) and window results (window threshold,
+    from 1 s into each take, the class's takes streamed alone) that got a label anyway.
+    """
+    from fhmm_ros.library import Library
+    takes_labelled = takes_all = results_labelled = results_all = 0
+    for m, label in enumerate(lib.labels):
+        keep = [i for i in range(len(lib)) if i != m]
+        sub = Library([lib.models[i] for i in keep])
+        outside = [t for t in test if t[0] == label]
+        if not outside:
+            continue
+        s = take_scores(sub, outside) + offsets[keep]
+        takes_labelled += int(np.sum(s.max(axis=1) >= thr['segment']))
+        takes_all += len(outside)
+        stream = run_stream(sub, outside, 'window', offsets[keep], thr['window'], window_s,
+                            seed)
+        counted = [lab for stamp, j, lab in stream['results']
+                   if stamp >= stream['bounds'][j][0] + FROM_S - 1e-9]
+        results_labelled += sum(lab != UNKNOWN for lab in counted)
+        results_all += len(counted)
+    return {'takes': takes_all, 'takes_labelled': takes_labelled,
+            'window_results': results_all, 'window_labelled': results_labelled}
+
+
+# -- the whole protocol -----------------------------------------------------------------------
+def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lopo_cache',
+        jobs=1, seed=0, progress=None):
+    """
+    Nested LOPO over candidates x normalisers x window lengths; return every figure.
+
+    For each outer fold (test performer), every (settings, normaliser, window_s) is evaluated
+    on the outer test takes (reported for all), and the inner LOPO on the training performers
+    alone picks one (by cross-fitted inner take accuracy, then inner window accuracy): the
+    fold's 'nested_choice', whose outer result is the honest figure. The overall 'choice' is
+    the one with the best inner figures summed over the outer folds (it never looks at a
+    fold's test takes either).
+    """
+    say = progress or (lambda text: None)
+    who = performers(takes)
+    report = {'performers': who, 'seed': seed, 'folds': {}, 'windows': list(windows),
+              'candidates': [asdict(c) for c in candidates], 'normalisers': list(normalisers),
+              'unknown_quantile': UNKNOWN_QUANTILE, 'from_s': FROM_S,
+              'publish_rate_hz': PUBLISH_RATE_HZ}
+    inner_rank = {}
+    for p in who:
+        train = [t for t in takes if t[2] != p]
+        test = [t for t in takes if t[2] == p]
+        fold = report['folds'][p] = {'train': performers(train), 'results': {}}
+        for settings in candidates:
+            say(f'fold {p}: {settings.name}: training (or cache)')
+            inner = heldout(train, settings, cache, jobs, seed=seed)
+            lib = fold_library(train, settings, cache, jobs)
+            for norm in normalisers:
+                for window_s in windows:
+                    key = f'{settings.name} / {norm} / window {window_s:g} s'
+                    say(f'fold {p}: {key}: scoring')
+                    calib = calibrate(inner, norm, window_s, seed)
+                    inner_window = float(np.mean([window_figures(run_stream(
+                        f['lib'], f['takes'], 'window', calib['offsets'], -math.inf,
+                        window_s, seed))['accuracy'] for f in inner]))
+                    result = evaluate_outer(lib, test, calib, window_s, seed)
+                    result['inner'] = {'take_accuracy': calib['crossfit_accuracy'],
+                                       'window_accuracy': inner_window}
+                    result['threshold'] = calib['threshold']
+                    result['offsets'] = dict(zip(lib.labels, map(float, calib['offsets'])))
+                    result['settings'] = asdict(settings)
+                    result['normaliser'], result['window_s'] = norm, window_s
+                    fold['results'][key] = result
+                    rank = inner_rank.setdefault(key, [0.0, 0.0])
+                    rank[0] += calib['crossfit_accuracy']
+                    rank[1] += inner_window
+        fold['nested_choice'] = max(fold['results'], key=lambda k: sum(
+            fold['results'][k]['inner'].values()))
+    report['choice'] = max(inner_rank, key=lambda k: sum(inner_rank[k]))
+    return report
+
+
+def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0, seed=0):
+    """Return the calibration record of a library trained on every performer (outer folds)."""
+    folds = heldout(takes, settings, cache, jobs, window_s, seed)
+    calib = calibrate(folds, normaliser, window_s, seed)
+    labels = folds[0]['lib'].labels
+    return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
+            'threshold': {k: float(v) for k, v in calib['threshold'].items()},
+            'normaliser': normaliser, 'window_s': float(window_s),
+            'unknown_quantile': UNKNOWN_QUANTILE,
+            'chosen_by': 'leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and '
+            'thresholds from the held-out scores of the folds trained on all but one '
+            'performer',
+            'train_arguments': settings.train_arguments()}
+
+
+# -- summaries --------------------------------------------------------------------------------
+def summary(results):
+    """Pool one setting's outer results over folds into the headline figures."""
+    takes = sum(r['takes'] for r in results)
+    right = sum(r['take_right'] for r in results)
+    per_class = {}
+    for r in results:
+        for label, (ok, n) in r['per_class'].items():
+            c = per_class.setdefault(label, [0, 0])
+            c[0] += ok
+            c[1] += n
+    pooled = {}
+    for key in ('window', 'window_thresholded'):
+        n = sum(r[key]['results'] for r in results)
+        pooled[key] = sum(r[key]['right'] for r in results) / max(n, 1)
+    win_unknown = sum(r['window_thresholded']['unknown'] for r in results) / max(
+        sum(r['window_thresholded']['results'] for r in results), 1)
+    seg = [r['segment'] for r in results]
+    lco = [r['leave_class_out'] for r in results if 'leave_class_out' in r]
+    return {
+        'take_accuracy': right / max(takes, 1), 'takes': takes, 'take_right': right,
+        'take_accuracy_raw': sum(r['take_right_raw'] for r in results) / max(takes, 1),
+        'per_class': {k: v[0] / max(v[1], 1) for k, v in per_class.items()},
+        'worst_class': min(per_class, key=lambda k: per_class[k][0] / max(per_class[k][1], 1)),
+        'window_accuracy': pooled['window'],
+        'window_accuracy_thresholded': pooled['window_thresholded'],
+        'window_false_unknown': win_unknown,
+        'segment_accuracy': sum(s['segments_right'] for s in seg) / max(
+            sum(s['segments'] for s in seg), 1),
+        'segment_take_accuracy': sum(s['takes_right'] for s in seg) / max(
+            sum(s['takes'] for s in seg), 1),
+        'segment_time_accuracy': float(np.mean([s['time_accuracy'] for s in seg])),
+        'segments': sum(s['segments'] for s in seg),
+        'true_boundaries': sum(s['true_boundaries'] for s in seg),
+        'boundary_error_median_s': float(np.median([s['boundary_error_median_s']
+                                                    for s in seg])),
+        'boundary_within_0.5s': float(np.mean([s['boundary_within_0.5s'] for s in seg])),
+        'false_unknown_takes': sum(r['false_unknown_takes'] for r in results) / max(takes, 1),
+        'false_label_takes': sum(x['takes_labelled'] for x in lco) / max(
+            sum(x['takes'] for x in lco), 1) if lco else math.nan,
+        'false_label_window': sum(x['window_labelled'] for x in lco) / max(
+            sum(x['window_results'] for x in lco), 1) if lco else math.nan,
+    }
+
+
+def summaries(report):
+    """Return {setting key: summary over folds} plus 'nested' (each fold's own pick)."""
+    keys = list(next(iter(report['folds'].values()))['results'])
+    out = {k: summary([f['results'][k] for f in report['folds'].values()]) for k in keys}
+    out['nested'] = summary([f['results'][f['nested_choice']]
+                             for f in report['folds'].values()])
+    return out
+
+
+def markdown(report):
+    """Render the report's figures as Markdown tables."""
+    s = summaries(report)
+    pct = '{:.1%}'.format
+    lines = ['| setting (train / normaliser / window) | take | worst class | window | '
+             'window, unknown on | segment (auto) | segment takes | boundary median s | '
+             'false unknown (takes / window) | false label (takes / window) |',
+             '|---|---|---|---|---|---|---|---|---|---|']
+    for key, v in s.items():
+        name = '**nested: each fold picks by inner LOPO**' if key == 'nested' else key
+        if key == report['choice']:
+            name += ' (chosen)'
+        lines.append(
+            f"| {name} | {pct(v['take_accuracy'])} ({v['take_right']}/{v['takes']}) | "
+            f"{v['worst_class']} {pct(v['per_class'][v['worst_class']])} | "
+            f"{pct(v['window_accuracy'])} | {pct(v['window_accuracy_thresholded'])} | "
+            f"{pct(v['segment_accuracy'])} ({v['segments']} segments) | "
+            f"{pct(v['segment_take_accuracy'])} | {v['boundary_error_median_s']:.2f} | "
+            f"{pct(v['false_unknown_takes'])} / {pct(v['window_false_unknown'])} | "
+            f"{pct(v['false_label_takes'])} / {pct(v['false_label_window'])} |")
+    lines.append('')
+    lines.append('Nested picks: ' + '; '.join(f'{p}: {f["nested_choice"]}'
+                                              for p, f in report['folds'].items()))
+    return '\n'.join(lines) + '\n'

@@ -1,0 +1,115 @@
+r"""
+Leave-one-performer-out evaluation: recognise performers the models never saw.
+
+    evaluate_lopo ../shared/data/hdm05 --settings fhmm:2x15@0.03 hmm:15@0.03 \\
+        --windows 1 2 --out lopo.json --markdown lopo.md [--cache /tmp/lopo_cache]
+    evaluate_lopo ../shared/data/hdm05 --settings fhmm:2x15@0.1 --windows 1 \\
+        --calibrate fhmm_ros/models/default     # write the recognition record into a library
+
+Each setting is KIND:[CHAINSx]STATES@VARIANCE_FLOOR. Fold libraries are cached by a hash of
+the settings and the training takes, so re-scoring reuses them. --calibrate writes the
+calibration (per-model offsets, unknown thresholds per mode, window length, how it was
+chosen and the LOPO figures of the choice) into that library's index as the 'recognition'
+record, which the recognizer node reads; the library must have been trained with the same
+settings on every performer. See fhmm_ros.experiments.lopo and docs/results.md.
+"""
+import argparse
+import json
+import pathlib
+import sys
+import time
+
+from fhmm_ros.experiments import lopo
+from fhmm_ros.nodes.engine import RECORD
+
+
+def parser():
+    """Return the command-line parser."""
+    p = argparse.ArgumentParser(prog='evaluate_lopo', description=__doc__.strip().splitlines()[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog='\n'.join(__doc__.strip().splitlines()[1:]))
+    p.add_argument('data', help='dataset folder (class folders of HDM05 takes)')
+    p.add_argument('--settings', nargs='+', default=['fhmm:2x15@0.03', 'hmm:15@0.03'],
+                   help='candidate settings, e.g. fhmm:2x15@0.03 hmm:15@0.1')
+    p.add_argument('--iterations', type=int, default=100, help='EM iterations (default 100)')
+    p.add_argument('--seed', type=int, default=0, help='training and stream-order seed')
+    p.add_argument('--normalisers', nargs='+', default=['none'], choices=lopo.NORMALISERS,
+                   help='per-model score offsets to compare (default none)')
+    p.add_argument('--windows', nargs='+', type=float, default=[2.0],
+                   help='window lengths (s) to compare for window mode (default 2)')
+    p.add_argument('--cache', default='/tmp/lopo_cache', help='fold library cache folder')
+    p.add_argument('--jobs', type=int, default=1, help='models trained in parallel')
+    p.add_argument('--out', help='write every figure as JSON here')
+    p.add_argument('--markdown', help='write the summary tables here')
+    p.add_argument('--calibrate', metavar='LIBRARY',
+                   help="write the chosen setting's calibration into this library's index")
+    p.add_argument('--quiet', action='store_true')
+    return p
+
+
+def main(argv=None):
+    """Run the protocol; return the exit status."""
+    args = parser().parse_args(argv)
+    try:
+        candidates = [lopo.Settings(iterations=args.iterations, seed=args.seed,
+                                    **lopo.parse_settings(s)) for s in args.settings]
+    except ValueError as exc:
+        parser().error(str(exc))
+    start = time.perf_counter()
+
+    def say(text):
+        if not args.quiet:
+            print(f'[{time.perf_counter() - start:7.1f} s] {text}', file=sys.stderr, flush=True)
+
+    try:
+        takes = lopo.load_takes(args.data)
+        report = lopo.run(takes, candidates, args.normalisers, args.windows, args.cache,
+                          args.jobs, args.seed, say)
+    except (ValueError, OSError) as exc:
+        print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
+        return 1
+    report['summaries'] = lopo.summaries(report)
+    report['seconds'] = time.perf_counter() - start
+    text = lopo.markdown(report)
+    print(text)
+    if args.out:
+        pathlib.Path(args.out).write_text(json.dumps(report, indent=1, default=float),
+                                          encoding='utf-8')
+    if args.markdown:
+        pathlib.Path(args.markdown).write_text(text, encoding='utf-8')
+    if args.calibrate:
+        return calibrate(args, takes, candidates, report, say)
+    return 0
+
+
+def calibrate(args, takes, candidates, report, say):
+    """Write the chosen setting's calibration into the library --calibrate names."""
+    from fhmm_ros.library import add_models, load_library
+    key = report['choice']
+    chosen = next(r for f in report['folds'].values() for k, r in f['results'].items()
+                  if k == key)
+    settings = next(c for c in candidates if lopo.asdict(c) == chosen['settings'])
+    say(f'calibrating {args.calibrate} with {key}')
+    record = lopo.default_calibration(takes, settings, chosen['normaliser'], args.cache,
+                                      args.jobs, chosen['window_s'], args.seed)
+    s = report['summaries']
+    record['lopo'] = {'choice': key, 'figures': {k: v for k, v in s[key].items()
+                                                 if k != 'per_class'},
+                      'nested': {k: v for k, v in s['nested'].items() if k != 'per_class'},
+                      'candidates': list(args.settings), 'normalisers': args.normalisers,
+                      'windows': args.windows, 'iterations': args.iterations}
+    try:
+        lib = load_library(args.calibrate)
+        if sorted(lib.labels) != sorted(record['offsets']):
+            raise ValueError(f'{args.calibrate}: labels {lib.labels} differ from the '
+                             f'calibrated ones {sorted(record["offsets"])}')
+        add_models(args.calibrate, [], records={RECORD: record})
+    except (ValueError, OSError) as exc:
+        print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
+        return 1
+    say(f'wrote the {RECORD!r} record: thresholds {record["threshold"]}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
