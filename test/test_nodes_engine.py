@@ -130,3 +130,102 @@ def test_below_the_threshold_the_label_is_unknown(lib):
 def test_unknown_mode_is_refused(lib):
     with pytest.raises(ValueError, match='mode'):
         StreamRecognizer(lib, mode='batch')
+
+
+# -- calibration, stream restarts, reset timing, automatic boundaries --------------------------
+def calibrated(lib, offsets, thresholds):
+    record = {'offsets': dict(zip(lib.labels, offsets)), 'threshold': thresholds}
+    return Library(list(lib), records={'recognition': record})
+
+
+def test_library_offsets_decide_the_winner_and_its_thresholds_the_unknown(lib):
+    X = wave(2.0, 45, np.random.default_rng(10))
+    raw = np.array([m.model.score(X) / len(X) for m in lib])
+    margin = raw[1] - raw[0]                     # 'fast' wins by this much per frame
+    assert margin > 0
+    cal = calibrated(lib, [margin + 1.0, 0.0], {'segment': raw[1] + 0.5, 'window': 0.0})
+    engine = StreamRecognizer(cal, mode='segment', min_duration_s=0.0)
+    assert engine.threshold == pytest.approx(raw[1] + 0.5)
+    feed(engine, X)
+    result = engine.end_segment()
+    np.testing.assert_allclose(result.log_likelihoods, raw, rtol=1e-10)
+    np.testing.assert_allclose(result.scores, raw + [margin + 1.0, 0.0], rtol=1e-10)
+    assert result.best == 'slow' and result.label == 'slow'     # offset moved the winner
+    strict = StreamRecognizer(cal, mode='segment', min_duration_s=0.0, threshold=1e9)
+    feed(strict, X)
+    assert strict.end_segment().label == 'unknown'
+    assert StreamRecognizer(lib, mode='window').threshold == -np.inf   # no record: never
+    assert StreamRecognizer(cal, mode='window').threshold == 0.0
+    with pytest.raises(ValueError, match='offsets'):
+        StreamRecognizer(lib, offsets=[0.0])
+
+
+def test_after_end_stream_a_stream_restarting_from_earlier_stamps_is_accepted(lib):
+    rng = np.random.default_rng(11)
+    engine = StreamRecognizer(lib, mode='segment', gap_s=0.5, min_duration_s=0.0)
+    feed(engine, wave(2.0, 30, rng), start=1.0)   # last stamp 1.967 s
+    with pytest.raises(Rejected):                  # 0.27 s back (< gap_s), no silence
+        engine.push(1.7, np.zeros(3))
+    closed = engine.end_stream()                   # the node saw a silence longer than gap_s
+    assert closed.frames == 30
+    X = wave(0.5, 40, rng)
+    feed(engine, X, start=1.7)                     # the same source starts again earlier
+    assert engine.restarts == 1
+    result = engine.end_segment()
+    assert result.frames == len(X)
+    np.testing.assert_allclose(result.log_likelihoods, [m.model.score(X) / len(X) for m in lib],
+                               rtol=1e-10)
+
+
+def test_a_reset_takes_effect_between_the_samples_either_side_of_it(lib):
+    """No frame lost or gained: the closed segment ends with the last sample before it."""
+    rng = np.random.default_rng(12)
+    A, B = wave(2.0, 37, rng), wave(0.5, 41, rng)
+    engine = StreamRecognizer(lib, mode='segment', gap_s=0.5, min_duration_s=0.0)
+    feed(engine, A, start=1.0)
+    first = engine.end_segment()                   # ~/reset between A's last and B's first
+    feed(engine, B, start=1.0 + len(A) / RATE)     # B continues the stamps: no gap
+    second = engine.end_segment()
+    assert (first.frames, second.frames) == (len(A), len(B))
+    for result, X in ((first, A), (second, B)):
+        np.testing.assert_allclose(result.log_likelihoods,
+                                   [m.model.score(X) / len(X) for m in lib], rtol=1e-10)
+    assert first.stamp == pytest.approx(1.0 + (len(A) - 1) / RATE)
+    assert second.start == pytest.approx(1.0 + len(A) / RATE)
+
+
+def test_label_boundaries_cut_a_continuous_stream_into_its_motions(lib):
+    rng = np.random.default_rng(13)
+    parts = [wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)]
+    X = np.concatenate(parts)
+    engine = StreamRecognizer(lib, mode='segment', window_s=1.0, gap_s=0.5,
+                              min_duration_s=0.0, boundaries='labels', hold_s=0.3)
+    closed = feed(engine, X)
+    closed.append(engine.end_segment())
+    assert [c.label for c in closed] == ['slow', 'fast', 'slow']
+    assert sum(c.frames for c in closed) == len(X)             # no frame lost or gained
+    cuts = np.cumsum([c.frames for c in closed])[:-1]
+    assert np.all(np.abs(cuts - [60, 120]) <= 15), cuts         # within 0.5 s
+    k = 0
+    for c in closed:                  # each segment scores exactly its frames from the start
+        seg = X[k:k + c.frames]
+        np.testing.assert_allclose(c.log_likelihoods,
+                                   [m.model.score(seg) / len(seg) for m in lib], rtol=1e-9)
+        assert c.start == pytest.approx(1.0 + k / RATE)
+        k += c.frames
+    assert engine.pending == 0
+
+
+def test_label_boundaries_keep_the_segment_a_bounded_delay_behind(lib):
+    engine = StreamRecognizer(lib, mode='segment', window_s=1.0, min_duration_s=0.0,
+                              boundaries='labels', hold_s=0.3)
+    done = 0
+    for k, y in enumerate(np.concatenate([wave(f, 60, np.random.default_rng(14))
+                                          for f in (0.5, 2.0, 0.5, 2.0)])):
+        closed = engine.push(1.0 + k / RATE, y)
+        done += 0 if closed is None else closed.frames
+        assert engine.pending <= engine.delay
+        assert done + engine.frames + engine.pending == k + 1     # every frame accounted for
+    assert done > 0
+    with pytest.raises(ValueError, match='boundaries'):
+        StreamRecognizer(lib, mode='segment', boundaries='magic')

@@ -35,7 +35,8 @@ PERFORMER = re.compile(r'HDM_([A-Za-z0-9]+)_')
 NORMALISERS = ('none', 'median', 'logistic')
 FROM_S = 1.0              # a window result counts from this far into a take
 PUBLISH_RATE_HZ = 10.0    # window results per second of stream (the node's default)
-UNKNOWN_QUANTILE = 0.02   # the threshold lets this share of held-out library results pass
+UNKNOWN_QUANTILE = 0.02   # the share of held-out library results the threshold turns unknown
+QUANTILES = (0.02, 0.05, 0.1, 0.25)   # the trade-off reported: false unknown vs false label
 
 
 @dataclass(frozen=True)
@@ -190,9 +191,10 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     """
     Stream takes back to back (seeded shuffled order) through the engine; score its results.
 
-    Returns a dict: window mode 'results' [(stamp, take index, label)] at PUBLISH_RATE_HZ;
-    segment mode 'segments' [(start, end, label)] with boundaries from the window labels,
-    and 'bounds' [(start, end, label)] of the takes in stream order.
+    Returns a dict: window mode 'results' [(stamp, stream take index, label, best calibrated
+    score)] at PUBLISH_RATE_HZ; segment mode 'segments' [(start, end, label, score)] with
+    boundaries from the window labels; 'bounds' [(start, end, label, take index)] of the
+    takes in stream order.
     """
     rate = lib.rate_hz
     order = stream_order(len(takes), seed)
@@ -209,23 +211,32 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
             stamp = k / rate
             closed = engine.push(stamp, y)
             if closed is not None:
-                segments.append((closed.start, closed.stamp + 1 / rate, closed.label))
+                segments.append((closed.start, closed.stamp + 1 / rate, closed.label,
+                                 float(np.max(closed.scores))))
             if mode == 'window' and stamp - last_publish >= 1 / PUBLISH_RATE_HZ - 1e-9:
                 result = engine.current()
                 if result is not None:
-                    results.append((stamp, len(bounds) - 1, result.label))
+                    results.append((stamp, len(bounds) - 1, result.label,
+                                    float(np.max(result.scores))))
                     last_publish = stamp
             k += 1
     closed = engine.end_segment()
     if closed is not None and mode == 'segment':
-        segments.append((closed.start, closed.stamp + 1 / rate, closed.label))
+        segments.append((closed.start, closed.stamp + 1 / rate, closed.label,
+                         float(np.max(closed.scores))))
     return {'bounds': bounds, 'results': results, 'segments': segments}
 
 
-def window_figures(stream, from_s=FROM_S):
-    """Share of window results right, counting results from from_s into each take."""
-    counted = [(label, stream['bounds'][j][2]) for stamp, j, label in stream['results']
-               if stamp >= stream['bounds'][j][0] + from_s - 1e-9]
+def counted_results(stream, from_s=FROM_S):
+    """Return the window results from from_s into each take: [(label, truth, score)]."""
+    return [(label, stream['bounds'][j][2], score) for stamp, j, label, score
+            in stream['results'] if stamp >= stream['bounds'][j][0] + from_s - 1e-9]
+
+
+def window_figures(stream, threshold=-math.inf, from_s=FROM_S):
+    """Share of window results right (unknown below threshold), from from_s into each take."""
+    counted = [(label if score >= threshold else UNKNOWN, truth)
+               for label, truth, score in counted_results(stream, from_s)]
     right = sum(a == b for a, b in counted)
     unknown = sum(a == UNKNOWN for a, _ in counted)
     return {'results': len(counted), 'right': right, 'unknown': unknown,
@@ -247,7 +258,7 @@ def segment_figures(stream):
     bounds, segs = stream['bounds'], stream['segments']
     seg_right = 0
     frame_right = frame_all = 0.0
-    for s0, s1, label in segs:
+    for s0, s1, label, _ in segs:
         cover = {}
         for b0, b1, truth, _ in bounds:
             cover[truth] = cover.get(truth, 0.0) + _overlap(s0, s1, b0, b1)
@@ -260,7 +271,8 @@ def segment_figures(stream):
         take_right += best is not None and best[2] == truth
     cuts = [s[0] for s in segs[1:]]
     true_cuts = [bounds[j][0] for j in range(1, len(bounds)) if bounds[j][2] != bounds[j - 1][2]]
-    errors = [min(abs(c - t) for c in cuts) if cuts else math.inf for t in true_cuts]
+    signed = [min((c - t for c in cuts), key=abs) if cuts else math.inf for t in true_cuts]
+    errors = [abs(e) for e in signed]
     return {'segments': len(segs), 'segments_right': seg_right,
             'segment_accuracy': seg_right / max(len(segs), 1),
             'time_accuracy': frame_right / max(frame_all, 1e-9),
@@ -268,22 +280,14 @@ def segment_figures(stream):
             'take_accuracy': take_right / max(len(bounds), 1),
             'true_boundaries': len(true_cuts),
             'boundary_error_median_s': float(np.median(errors)) if errors else 0.0,
-            'boundary_within_0.5s': float(np.mean(np.array(errors) <= 0.5)) if errors else 1.0}
+            'boundary_within_0.5s': float(np.mean(np.array(errors) <= 0.5)) if errors else 1.0,
+            'signed_boundary_errors': [float(e) for e in signed]}
 
 
 def stream_scores(lib, takes, offsets, window_s=2.0, seed=0):
-    """Return the best calibrated score of every window result from from 1 s into a take."""
-    engine = StreamRecognizer(lib, mode='window', window_s=window_s, min_duration_s=0.5,
-                              offsets=offsets)
-    best, k = [], 0
-    period = int(round(lib.rate_hz / PUBLISH_RATE_HZ))
-    for i in stream_order(len(takes), seed):
-        for j, y in enumerate(takes[i][3]):
-            engine.push(k / lib.rate_hz, y)
-            k += 1
-            if j >= FROM_S * lib.rate_hz and k % period == 0 and engine.current() is not None:
-                best.append(float(np.max(engine.current().scores)))
-    return np.array(best)
+    """Return the best calibrated score of every window result from FROM_S into a take."""
+    stream = run_stream(lib, takes, 'window', offsets, -math.inf, window_s, seed)
+    return np.array([score for _, _, score in counted_results(stream)])
 
 
 # -- calibration ------------------------------------------------------------------------------
@@ -335,8 +339,14 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0):
     window_best = np.concatenate([stream_scores(f['lib'], f['takes'], offsets, window_s, seed)
                                   for f in folds])
     seg_best = np.max(scores + offsets, axis=1)
-    return {'offsets': offsets,
+    late = np.concatenate([segment_figures(run_stream(
+        f['lib'], f['takes'], 'segment', offsets, -math.inf, window_s, seed, lag_s=0.0))[
+        'signed_boundary_errors'] for f in folds])
+    late = late[np.abs(late) <= window_s]       # boundaries found, not missed ones
+    return {'offsets': offsets, 'lag_s': float(max(0.0, np.median(late))) if len(late) else 0.0,
             'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best)},
+            'by_quantile': {q: {'segment': _threshold(seg_best, q),
+                                'window': _threshold(window_best, q)} for q in QUANTILES},
             'crossfit_accuracy': float(np.mean(cross)) if cross else math.nan}
 
 
@@ -370,16 +380,27 @@ def evaluate_outer(lib, test, calib, window_s=2.0, seed=0, leave_out=True):
                                    int(np.sum(sel))]
     window = run_stream(lib, test, 'window', offsets, -math.inf, window_s, seed)
     out['window'] = window_figures(window)
-    window_t = run_stream(lib, test, 'window', offsets, thr['window'], window_s, seed)
-    out['window_thresholded'] = window_figures(window_t)
-    segment = run_stream(lib, test, 'segment', offsets, -math.inf, window_s, seed)
+    out['window_thresholded'] = window_figures(window, thr['window'])
+    segment = run_stream(lib, test, 'segment', offsets, -math.inf, window_s, seed,
+                         lag_s=calib['lag_s'])
     out['segment'] = segment_figures(segment)
+    best_take = calibrated.max(axis=1)
+    best_window = np.array([score for _, _, score in counted_results(window)])
+    out['tradeoff'] = {q: {'false_unknown_takes': float(np.mean(best_take < t['segment'])),
+                           'false_unknown_window': float(np.mean(best_window < t['window']))}
+                       for q, t in calib['by_quantile'].items()}
     if leave_out:
-        out['leave_class_out'] = leave_class_out(lib, test, offsets, thr, window_s, seed)
+        out['leave_class_out'] = leave_class_out(lib, test, offsets, calib, window_s, seed)
+        for q, t in calib['by_quantile'].items():
+            lco = out['leave_class_out']
+            out['tradeoff'][q]['false_label_takes'] = float(np.mean(
+                np.array(lco['take_scores']) >= t['segment']))
+            out['tradeoff'][q]['false_label_window'] = float(np.mean(
+                np.array(lco['window_scores']) >= t['window']))
     return out
 
 
-def leave_class_out(lib, test, offsets, thr, window_s=2.0, seed=0):
+def leave_class_out(lib, test, offsets, calib, window_s=2.0, seed=0):
     """
     Motions outside the library: drop each class's model, present that class's takes.
 
@@ -387,7 +408,8 @@ def leave_class_out(lib, test, offsets, thr, window_s=2.0, seed=0):
     from 1 s into each take, the class's takes streamed alone) that got a label anyway.
     """
     from fhmm_ros.library import Library
-    takes_labelled = takes_all = results_labelled = results_all = 0
+    thr = calib['threshold']
+    take_scores_out, window_scores_out = [], []
     for m, label in enumerate(lib.labels):
         keep = [i for i in range(len(lib)) if i != m]
         sub = Library([lib.models[i] for i in keep])
@@ -395,16 +417,14 @@ def leave_class_out(lib, test, offsets, thr, window_s=2.0, seed=0):
         if not outside:
             continue
         s = take_scores(sub, outside) + offsets[keep]
-        takes_labelled += int(np.sum(s.max(axis=1) >= thr['segment']))
-        takes_all += len(outside)
-        stream = run_stream(sub, outside, 'window', offsets[keep], thr['window'], window_s,
-                            seed)
-        counted = [lab for stamp, j, lab in stream['results']
-                   if stamp >= stream['bounds'][j][0] + FROM_S - 1e-9]
-        results_labelled += sum(lab != UNKNOWN for lab in counted)
-        results_all += len(counted)
-    return {'takes': takes_all, 'takes_labelled': takes_labelled,
-            'window_results': results_all, 'window_labelled': results_labelled}
+        take_scores_out.extend(map(float, s.max(axis=1)))
+        stream = run_stream(sub, outside, 'window', offsets[keep], -math.inf, window_s, seed)
+        window_scores_out.extend(score for _, _, score in counted_results(stream))
+    return {'takes': len(take_scores_out),
+            'takes_labelled': int(np.sum(np.array(take_scores_out) >= thr['segment'])),
+            'window_results': len(window_scores_out),
+            'window_labelled': int(np.sum(np.array(window_scores_out) >= thr['window'])),
+            'take_scores': take_scores_out, 'window_scores': window_scores_out}
 
 
 # -- the whole protocol -----------------------------------------------------------------------
@@ -447,6 +467,7 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
                     result['inner'] = {'take_accuracy': calib['crossfit_accuracy'],
                                        'window_accuracy': inner_window}
                     result['threshold'] = calib['threshold']
+                    result['lag_s'] = calib['lag_s']
                     result['offsets'] = dict(zip(lib.labels, map(float, calib['offsets'])))
                     result['settings'] = asdict(settings)
                     result['normaliser'], result['window_s'] = norm, window_s
@@ -467,6 +488,7 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
     labels = folds[0]['lib'].labels
     return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
+            'lag_s': calib['lag_s'],
             'normaliser': normaliser, 'window_s': float(window_s),
             'unknown_quantile': UNKNOWN_QUANTILE,
             'chosen_by': 'leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and '
@@ -494,7 +516,10 @@ def summary(results):
         sum(r['window_thresholded']['results'] for r in results), 1)
     seg = [r['segment'] for r in results]
     lco = [r['leave_class_out'] for r in results if 'leave_class_out' in r]
+    tradeoff = {q: {k: float(np.mean([r['tradeoff'][q][k] for r in results]))
+                    for k in results[0]['tradeoff'][q]} for q in results[0]['tradeoff']}
     return {
+        'tradeoff': tradeoff,
         'take_accuracy': right / max(takes, 1), 'takes': takes, 'take_right': right,
         'take_accuracy_raw': sum(r['take_right_raw'] for r in results) / max(takes, 1),
         'per_class': {k: v[0] / max(v[1], 1) for k, v in per_class.items()},
@@ -549,6 +574,15 @@ def markdown(report):
             f"{pct(v['segment_take_accuracy'])} | {v['boundary_error_median_s']:.2f} | "
             f"{pct(v['false_unknown_takes'])} / {pct(v['window_false_unknown'])} | "
             f"{pct(v['false_label_takes'])} / {pct(v['false_label_window'])} |")
+    lines += ['', f"Unknown threshold trade-off ({report['choice']}; thresholds from the inner "
+              'held-out quantile q of the best calibrated score; false label: a class left out '
+              'of the library, its takes presented; mean of folds):', '',
+              '| q | false unknown, takes | false unknown, window | false label, takes | '
+              'false label, window |', '|---|---|---|---|---|']
+    for q, v in s[report['choice']]['tradeoff'].items():
+        lines.append(f"| {q} | {pct(v['false_unknown_takes'])} | "
+                     f"{pct(v['false_unknown_window'])} | {pct(v.get('false_label_takes'))} | "
+                     f"{pct(v.get('false_label_window'))} |")
     lines.append('')
     lines.append('Nested picks: ' + '; '.join(f'{p}: {f["nested_choice"]}'
                                               for p, f in report['folds'].items()))

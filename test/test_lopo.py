@@ -1,0 +1,174 @@
+"""
+The leave-one-performer-out protocol (fhmm_ros.experiments.lopo) against oracles.
+
+Hand-made figures, and on real HDM05 takes the tools it must agree with (Library.classify,
+the recognizer's engine).
+"""
+import math
+
+from fhmm_ros.core import GaussianHMM
+from fhmm_ros.experiments import lopo
+from fhmm_ros.library import add_models, Library, load_library, MotionModel
+from fhmm_ros.nodes.engine import RECORD, StreamRecognizer
+import numpy as np
+import pytest
+
+
+# -- pure parts -------------------------------------------------------------------------------
+def test_performer_and_settings_parsing():
+    assert lopo.performer_of('HDM_bd_squat1Reps_001_120.amc') == 'bd'
+    with pytest.raises(ValueError, match='performer'):
+        lopo.performer_of('01_02.amc')
+    assert lopo.parse_settings('fhmm:2x15@0.03') == {'kind': 'fhmm', 'chains': 2,
+                                                     'states': 15, 'min_covar': 0.03}
+    assert lopo.parse_settings('hmm:10@1e-3')['min_covar'] == 1e-3
+    for bad in ('fhmm:15@0.1', 'hmm:15', 'gmm:3@1'):
+        with pytest.raises(ValueError):
+            lopo.parse_settings(bad)
+    s = lopo.Settings(kind='hmm', chains=1, states=15, min_covar=0.03)
+    assert s.train_arguments()[:2] == ['--model', 'hmm'] and '--chains' not in \
+        s.train_arguments() and '0.03' in s.train_arguments()
+
+
+def test_logistic_offsets_undo_a_per_model_bias():
+    rng = np.random.default_rng(0)
+    truth = rng.integers(0, 3, 300)
+    scores = rng.normal(0, 1, (300, 3))
+    scores[np.arange(300), truth] += 2.0          # the right model is ahead by 2 on average
+    biased = scores + [0.0, 0.0, 3.0]             # ... but model 2 absorbs everything
+    before = np.mean(np.argmax(biased, 1) == truth)
+    offsets = lopo.fit_offsets(biased, truth, 'logistic')
+    after = np.mean(np.argmax(biased + offsets, 1) == truth)
+    oracle = np.mean(np.argmax(scores, 1) == truth)
+    assert before <= 0.5 and after >= oracle - 0.03
+    assert offsets[2] - offsets[:2].mean() == pytest.approx(-3.0, abs=0.6)
+    assert np.all(lopo.fit_offsets(biased, truth, 'none') == 0)
+    med = lopo.fit_offsets(biased, truth, 'median')
+    assert med[2] == pytest.approx(-np.median(biased[truth == 2, 2]))
+
+
+def test_window_and_segment_figures_by_hand():
+    bounds = [(0.0, 2.0, 'a', 0), (2.0, 5.0, 'b', 1), (5.0, 6.0, 'a', 2)]
+    results = [(0.5, 0, 'b', 1.0),                # before 1 s into its take: not counted
+               (1.5, 0, 'a', 1.0), (3.2, 1, 'b', -5.0), (4.0, 1, 'a', 1.0),
+               (2.5, 1, 'b', 1.0)]               # 0.5 s into take b: not counted
+    stream = {'bounds': bounds, 'results': results, 'segments': []}
+    w = lopo.window_figures(stream)
+    assert (w['results'], w['right']) == (3, 2)
+    w = lopo.window_figures(stream, threshold=0.0)   # the -5 one becomes unknown
+    assert (w['right'], w['unknown']) == (1, 1)
+    stream['segments'] = [(0.0, 2.3, 'a', 0.0), (2.3, 5.0, 'b', 0.0), (5.0, 6.0, 'b', 0.0)]
+    s = lopo.segment_figures(stream)
+    assert (s['segments'], s['segments_right'], s['takes_right']) == (3, 2, 2)
+    assert s['true_boundaries'] == 2
+    assert s['signed_boundary_errors'] == pytest.approx([0.3, 0.0])
+    assert s['time_accuracy'] == pytest.approx((2.0 + 2.7) / 6.0)
+
+
+def test_the_fold_cache_key_follows_settings_and_frames():
+    X = np.zeros((20, 2))
+    takes = [('a', 'HDM_bd_a_1.amc', 'bd', X, None)]
+    s = lopo.Settings()
+    key = lopo.fingerprint(s, takes)
+    assert key == lopo.fingerprint(s, list(takes))
+    assert key != lopo.fingerprint(lopo.Settings(min_covar=0.03), takes)
+    assert key != lopo.fingerprint(s, [('a', 'HDM_bd_a_1.amc', 'bd', X + 1e-9, None)])
+
+
+# -- real data: one fold, small models --------------------------------------------------------
+SMALL = lopo.Settings(kind='hmm', chains=1, states=10, iterations=15, min_covar=0.03)
+
+
+@pytest.fixture(scope='module')
+def fold(hdm05_root, tmp_path_factory):
+    """Train on bd and bk, hold out dg (all classes, HMM-10, 15 EM iterations)."""
+    takes = lopo.load_takes(hdm05_root)
+    cache = tmp_path_factory.mktemp('lopo_cache')
+    train = lopo.select(takes, ['bd', 'bk'])
+    test = lopo.select(takes, ['dg'])
+    lib = lopo.fold_library(train, SMALL, cache)
+    return {'takes': takes, 'train': train, 'test': test, 'lib': lib, 'cache': cache}
+
+
+@pytest.mark.slow
+def test_fold_libraries_are_cached_and_trained_on_the_training_performers(fold):
+    again = lopo.fold_library(fold['train'], SMALL, fold['cache'])
+    assert again.path == fold['lib'].path
+    for m in fold['lib']:
+        assert m.provenance['min_covar'] == 0.03
+        assert {lopo.performer_of(t) for t in m.provenance['takes']} <= {'bd', 'bk'}
+
+
+@pytest.mark.slow
+def test_per_take_scores_agree_with_classify_and_the_engine_in_segment_mode(fold):
+    lib, test = fold['lib'], fold['test']
+    scores = lopo.take_scores(lib, test)
+    for k, t in enumerate(test[::7]):
+        i = test.index(t)
+        label, by_label = lib.classify(t[3])
+        assert lib.labels[int(np.argmax(scores[i]))] == label
+        np.testing.assert_allclose(scores[i], [by_label[x] for x in lib.labels], rtol=1e-10)
+        engine = StreamRecognizer(lib, mode='segment', min_duration_s=0.0)
+        for j, y in enumerate(t[3]):
+            engine.push(1.0 + j / lib.rate_hz, y)
+        result = engine.end_segment()
+        np.testing.assert_allclose(result.log_likelihoods, scores[i], rtol=1e-8)
+        assert result.label == label
+
+
+@pytest.mark.slow
+def test_unseen_performer_figures_beat_what_the_old_default_gives(fold):
+    """Figures the issue's starting point (42 % of takes, 43 % of window results) fails."""
+    lib, test = fold['lib'], fold['test']
+    calib = {'offsets': np.zeros(len(lib)), 'threshold': {'segment': -math.inf,
+                                                          'window': -math.inf},
+             'by_quantile': {}, 'lag_s': 0.25}
+    out = lopo.evaluate_outer(lib, test, calib, window_s=1.0, leave_out=False)
+    take_accuracy = out['take_right'] / out['takes']
+    seg = out['segment']
+    print(f'\nLOPO dg, {SMALL.name} x{SMALL.iterations}: takes {take_accuracy:.1%}, window '
+          f'{out["window"]["accuracy"]:.1%}, segments {seg["segment_accuracy"]:.1%}, '
+          f'boundary median {seg["boundary_error_median_s"]:.2f} s')
+    assert take_accuracy >= 0.8
+    assert out['window']['accuracy'] >= 0.6
+    assert out['segment']['take_accuracy'] >= 0.6
+    assert sum(out['per_class'][x][1] for x in lib.labels) == len(test)
+
+
+@pytest.mark.slow
+def test_the_calibration_record_reaches_the_engine(fold, tmp_path):
+    lib = fold['lib']
+    folder = tmp_path / 'lib'
+    lib2 = Library([MotionModel(m.label, m.model, m.joint_names, m.rate_hz) for m in lib])
+    from fhmm_ros.library import save_library
+    save_library(folder, list(lib2))
+    offsets = {x: 0.1 * k for k, x in enumerate(lib.labels)}
+    add_models(folder, [], records={RECORD: {'offsets': offsets, 'lag_s': 0.2,
+                                             'threshold': {'window': -7.5, 'segment': -3.0},
+                                             'window_s': 1.0}})
+    back = load_library(folder)
+    for mode, expected in (('window', -7.5), ('segment', -3.0)):
+        engine = StreamRecognizer(back, mode=mode, boundaries='labels' if mode == 'segment'
+                                  else 'gap')
+        assert engine.threshold == expected
+        np.testing.assert_allclose(engine.offsets, [offsets[x] for x in back.labels])
+    assert StreamRecognizer(back, mode='segment', boundaries='labels', window_s=1.0).lag == 6
+
+
+def test_leave_class_out_counts_labels_given_to_motions_outside_the_library():
+    rng = np.random.default_rng(1)
+    models = []
+    for label, mean in (('a', 0.0), ('b', 3.0), ('c', -3.0)):
+        X = [rng.normal(mean, 0.3, (40, 2)) for _ in range(3)]
+        models.append(MotionModel(label, GaussianHMM(n_states=2, n_iter=5,
+                                                     random_state=0).fit(X), ('x', 'y'), 30.0))
+    lib = Library(models)
+    test = [(x, f'HDM_zz_{x}_{k}.amc', 'zz', rng.normal(m, 0.3, (60, 2)), None)
+            for x, m in (('a', 0.0), ('b', 3.0), ('c', -3.0)) for k in range(2)]
+    strict = {'threshold': {'segment': -5.0, 'window': -5.0}}
+    out = lopo.leave_class_out(lib, test, np.zeros(3), strict, window_s=1.0)
+    # each left-out class is 3 sd or more from the rest: far below -5 nats per frame
+    assert out['takes'] == 6 and out['takes_labelled'] == 0 and out['window_labelled'] == 0
+    lax = {'threshold': {'segment': -1e9, 'window': -1e9}}
+    out = lopo.leave_class_out(lib, test, np.zeros(3), lax, window_s=1.0)
+    assert out['takes_labelled'] == 6 and out['window_labelled'] == out['window_results'] > 0
