@@ -36,6 +36,7 @@ NORMALISERS = ('none', 'median', 'logistic')
 FROM_S = 1.0              # a window result counts from this far into a take
 PUBLISH_RATE_HZ = 10.0    # window results per second of stream (the node's default)
 UNKNOWN_QUANTILE = 0.02   # the share of held-out library results the threshold turns unknown
+LAG_SHARES = (0.25, 0.5, 0.75)   # segment cuts: lag_s candidates, as shares of window_s
 QUANTILES = (0.02, 0.05, 0.1, 0.25)   # the trade-off reported: false unknown vs false label
 
 
@@ -339,11 +340,14 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0):
     window_best = np.concatenate([stream_scores(f['lib'], f['takes'], offsets, window_s, seed)
                                   for f in folds])
     seg_best = np.max(scores + offsets, axis=1)
-    late = np.concatenate([segment_figures(run_stream(
-        f['lib'], f['takes'], 'segment', offsets, -math.inf, window_s, seed, lag_s=0.0))[
-        'signed_boundary_errors'] for f in folds])
-    late = late[np.abs(late) <= window_s]       # boundaries found, not missed ones
-    return {'offsets': offsets, 'lag_s': float(max(0.0, np.median(late))) if len(late) else 0.0,
+    lags = {}
+    for share in LAG_SHARES:                    # how far back a label change is cut
+        figures = [segment_figures(run_stream(f['lib'], f['takes'], 'segment', offsets,
+                                              -math.inf, window_s, seed,
+                                              lag_s=share * window_s)) for f in folds]
+        lags[share * window_s] = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
+                                                for g in figures]))
+    return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best)},
             'by_quantile': {q: {'segment': _threshold(seg_best, q),
                                 'window': _threshold(window_best, q)} for q in QUANTILES},

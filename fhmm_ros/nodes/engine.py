@@ -16,7 +16,7 @@ calibrated score. threshold=None takes the library's; offsets=None the library's
 Segment boundaries: 'gap' (stamp gaps, silences and end_segment() only) or 'labels': a
 sliding window (window_s) also runs, and when its label changes to another one that holds
 for hold_s, the segment is cut lag_s before the change (a window label changes some time
-after the motion does: lag_s comes from the library's calibration, else a quarter window).
+after the motion does: lag_s comes from the library's calibration, else half a window).
 To cut in the past, the segment scorer runs behind the stream by a bounded delay (hold + lag
 frames); results come that much later. Everything here
 is O(1) per sample: the models' filters are incremental, the resampler keeps one previous
@@ -129,9 +129,9 @@ class StreamRecognizer:
         if self.boundaries == 'labels':
             self._labeller = BankScorer(models, window=window, n_filters=n_filters)
             self.hold = max(1, int(round(hold_s * self.rate)))
-            if lag_s is None:     # the library's calibrated lag, else a quarter window
+            if lag_s is None:     # the library's calibrated lag, else half a window
                 record = dict(getattr(library, 'records', {}).get(RECORD) or {})
-                lag_s = float(record.get('lag_s', window_s / 4))
+                lag_s = float(record.get('lag_s', window_s / 2))
             self.lag = max(0, int(round(lag_s * self.rate)))
             self.delay = self.hold + self.lag
         self.frames_scored = 0

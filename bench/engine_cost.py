@@ -1,0 +1,93 @@
+"""
+Per-frame cost of the recognizer's engine (fhmm_ros.nodes.engine), now against a baseline.
+
+The baseline is the engine as committed at --baseline REF (git show), loaded in this same
+process, on the same library and stream: window mode (a result every frame, as
+publish_rate_hz:=0), segment mode with gap boundaries and, for this engine only, segment mode
+with label boundaries (window labeller + segment scorer). --models LIB times another library
+(e.g. one with HMM-15 models) beside the default one. Prints µs per frame and the ratio.
+Usage: python bench/engine_cost.py [--frames 1500] [--baseline 694d9ea] [--models DIR ...]
+"""
+import argparse
+import importlib.util
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+from fhmm_ros.library import load_library
+from fhmm_ros.nodes import engine as current
+import numpy as np
+
+
+def baseline_engine(ref):
+    """Import the engine module as it was at git ref `ref`."""
+    root = pathlib.Path(__file__).resolve().parents[1]
+    text = subprocess.run(['git', 'show', f'{ref}:fhmm_ros/nodes/engine.py'], cwd=root,
+                          check=True, capture_output=True, text=True).stdout
+    path = pathlib.Path(tempfile.mkdtemp()) / 'engine_baseline.py'
+    path.write_text(text)
+    spec = importlib.util.spec_from_file_location('engine_baseline', path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def stream(lib, frames, seed=0):
+    """Return a random walk in the library's joint space, frames long."""
+    rng = np.random.default_rng(seed)
+    return np.cumsum(rng.normal(0, 0.02, (frames, len(lib.joint_names))), axis=0)
+
+
+def per_frame(make, X, rate, window):
+    """Mean seconds per pushed frame (plus current() per frame in window mode)."""
+    eng = make()
+    t0 = time.perf_counter()
+    for k, y in enumerate(X):
+        eng.push(1.0 + k / rate, y)
+        if window:
+            eng.current()
+    return (time.perf_counter() - t0) / len(X)
+
+
+def main(argv=None):
+    """Print the table; return 0."""
+    p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    p.add_argument('--frames', type=int, default=1500)
+    p.add_argument('--baseline', default='694d9ea', help='git ref of the baseline engine')
+    p.add_argument('--models', nargs='*', default=[], help='more library folders to time')
+    args = p.parse_args(argv)
+    old = baseline_engine(args.baseline)
+    print(f'engine per-frame cost, {args.frames} frames; baseline engine at {args.baseline} '
+          'timed in this run (the machine may be loaded: compare ratios)')
+    base_lib = load_library()
+    X0 = stream(base_lib, args.frames)
+    base_us = per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
+                        X0, base_lib.rate_hz, True) * 1e6
+    print(f'{"library":<40} {"mode":<24} {"µs/frame":>9} {"vs baseline window":>19}')
+    print(f'{"default (baseline engine)":<40} {"window 2 s":<24} {base_us:9.1f} {1.0:18.2f}x')
+    for folder in [None] + list(args.models):
+        lib = load_library(folder)
+        X = stream(lib, args.frames)
+        name = 'default' if folder is None else pathlib.Path(folder).name
+        record = lib.records.get(current.RECORD) or {}
+        w = float(record.get('window_s', 2.0))
+        cases = [(f'window {w:g} s', {'mode': 'window', 'window_s': w}, True),
+                 ('segment, gap', {'mode': 'segment'}, False),
+                 (f'segment, labels ({w:g} s)', {'mode': 'segment', 'window_s': w,
+                                                 'boundaries': 'labels'}, False)]
+        for label, kwargs, window in cases:
+            us = per_frame(lambda: current.StreamRecognizer(lib, **kwargs), X, lib.rate_hz,
+                           window) * 1e6
+            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x')
+        if folder is None:
+            seg = per_frame(lambda: old.StreamRecognizer(lib, mode='segment'), X, lib.rate_hz,
+                            False) * 1e6
+            print(f'{"default (baseline engine)":<40} {"segment, gap":<24} {seg:9.1f} '
+                  f'{seg / base_us:18.2f}x')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
