@@ -172,3 +172,34 @@ def test_leave_class_out_counts_labels_given_to_motions_outside_the_library():
     lax = {'threshold': {'segment': -1e9, 'window': -1e9}}
     out = lopo.leave_class_out(lib, test, np.zeros(3), lax, window_s=1.0)
     assert out['takes_labelled'] == 6 and out['window_labelled'] == out['window_results'] > 0
+
+
+@pytest.mark.slow
+def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold, tmp_path):
+    keep = ('hopBothLegs1hops', 'squat1Reps', 'throwBasketball')
+    takes = [t for t in fold['takes'] if t[0] in keep]
+    tiny = [lopo.Settings(kind='hmm', chains=1, states=5, iterations=5, min_covar=m)
+            for m in (0.01, 0.1)]
+    cache = tmp_path / 'cache'
+    report = lopo.run(takes, tiny, windows=(1.0,), cache=cache)
+    assert sorted(report['folds']) == ['bd', 'bk', 'dg']
+    for p, f in report['folds'].items():
+        assert f['train'] == sorted({'bd', 'bk', 'dg'} - {p})
+        assert f['nested_choice'] in f['results']
+        for r in f['results'].values():
+            assert r['takes'] == sum(t[2] == p for t in takes)
+            assert 0 <= r['window']['right'] <= r['window']['results']
+    summary = lopo.summaries(report)
+    assert report['choice'] in summary and 'nested' in summary
+    text = lopo.markdown(report)
+    assert '(chosen)' in text and 'Nested picks' in text
+    chosen = tiny[[s.name in report['choice'] for s in tiny].index(True)]
+    lib = lopo.train_models(takes, chosen, tmp_path / 'all')
+    record = lopo.write_calibration(lib.path, takes, chosen, window_s=1.0, cache=cache)
+    back = load_library(lib.path)
+    assert back.records[RECORD]['threshold'] == record['threshold']
+    assert [m.label for m in back] == [m.label for m in lib]      # models untouched
+    engine = StreamRecognizer(back, mode='window', window_s=1.0)
+    assert engine.threshold == record['threshold']['window'] > -math.inf
+    with pytest.raises(ValueError, match='labels'):
+        lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)

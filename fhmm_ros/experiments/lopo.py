@@ -501,6 +501,27 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
             'train_arguments': settings.train_arguments()}
 
 
+def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
+                      cache='/tmp/lopo_cache', jobs=1, seed=0, lopo_figures=None):
+    """
+    Write the 'recognition' record into the library at folder; return the record.
+
+    The library must hold one model per label of takes, trained with settings on all of them
+    (e.g. by build_default_library). Only its index is rewritten (add_models with no model).
+    """
+    from fhmm_ros.library import add_models, load_library
+    from fhmm_ros.nodes.engine import RECORD
+    record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed)
+    if lopo_figures is not None:
+        record['lopo'] = lopo_figures
+    lib = load_library(folder)
+    if sorted(lib.labels) != sorted(record['offsets']):
+        raise ValueError(f'{folder}: labels {lib.labels} differ from the calibrated ones '
+                         f'{sorted(record["offsets"])}')
+    add_models(folder, [], records={RECORD: record})
+    return record
+
+
 # -- summaries --------------------------------------------------------------------------------
 def summary(results):
     """Pool one setting's outer results over folds into the headline figures."""

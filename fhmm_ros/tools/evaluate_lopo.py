@@ -84,26 +84,20 @@ def main(argv=None):
 
 def calibrate(args, takes, candidates, report, say):
     """Write the chosen setting's calibration into the library --calibrate names."""
-    from fhmm_ros.library import add_models, load_library
     key = report['choice']
     chosen = next(r for f in report['folds'].values() for k, r in f['results'].items()
                   if k == key)
     settings = next(c for c in candidates if lopo.asdict(c) == chosen['settings'])
     say(f'calibrating {args.calibrate} with {key}')
-    record = lopo.default_calibration(takes, settings, chosen['normaliser'], args.cache,
-                                      args.jobs, chosen['window_s'], args.seed)
     s = report['summaries']
-    record['lopo'] = {'choice': key, 'figures': {k: v for k, v in s[key].items()
-                                                 if k != 'per_class'},
-                      'nested': {k: v for k, v in s['nested'].items() if k != 'per_class'},
-                      'candidates': list(args.settings), 'normalisers': args.normalisers,
-                      'windows': args.windows, 'iterations': args.iterations}
+    figures = {'choice': key, 'figures': {k: v for k, v in s[key].items() if k != 'per_class'},
+               'nested': {k: v for k, v in s['nested'].items() if k != 'per_class'},
+               'candidates': list(args.settings), 'normalisers': args.normalisers,
+               'windows': args.windows, 'iterations': args.iterations}
     try:
-        lib = load_library(args.calibrate)
-        if sorted(lib.labels) != sorted(record['offsets']):
-            raise ValueError(f'{args.calibrate}: labels {lib.labels} differ from the '
-                             f'calibrated ones {sorted(record["offsets"])}')
-        add_models(args.calibrate, [], records={RECORD: record})
+        record = lopo.write_calibration(args.calibrate, takes, settings, chosen['normaliser'],
+                                        chosen['window_s'], args.cache, args.jobs, args.seed,
+                                        figures)
     except (ValueError, OSError) as exc:
         print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
         return 1
