@@ -189,6 +189,12 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold,
         for r in f['results'].values():
             assert r['takes'] == sum(t[2] == p for t in takes)
             assert 0 <= r['window']['right'] <= r['window']['results']
+    halves = [lopo.run(takes, [s], windows=(1.0,), cache=cache) for s in tiny]   # cached
+    merged = lopo.merge(halves)
+    assert merged['choice'] == report['choice']
+    for p, f in report['folds'].items():
+        assert merged['folds'][p]['nested_choice'] == f['nested_choice']
+        assert sorted(merged['folds'][p]['results']) == sorted(f['results'])
     summary = lopo.summaries(report)
     assert report['choice'] in summary and 'nested' in summary
     text = lopo.markdown(report)

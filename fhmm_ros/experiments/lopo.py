@@ -485,6 +485,33 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
     return report
 
 
+def merge(reports):
+    """
+    Merge reports of runs over the same folds (other candidates); re-pick the choices.
+
+    The nested and overall choices are made again over every candidate, by the same inner
+    figures run() uses, so splitting candidates over runs changes nothing.
+    """
+    merged = {**reports[0], 'folds': {}, 'candidates': [], 'windows': [], 'normalisers': []}
+    for r in reports:
+        if r['performers'] != reports[0]['performers']:
+            raise ValueError('reports over different performers cannot be merged')
+        for key in ('candidates', 'windows', 'normalisers'):
+            merged[key] += [x for x in r[key] if x not in merged[key]]
+        for p, f in r['folds'].items():
+            into = merged['folds'].setdefault(p, {'train': f['train'], 'results': {}})
+            into['results'].update(f['results'])
+    rank = {}
+    for f in merged['folds'].values():
+        f['nested_choice'] = max(f['results'], key=lambda k: sum(
+            f['results'][k]['inner'].values()))
+        for k, r in f['results'].items():
+            rank[k] = rank.get(k, 0.0) + sum(r['inner'].values())
+    merged['choice'] = max(rank, key=rank.get)
+    merged.pop('summaries', None)
+    return merged
+
+
 def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0, seed=0):
     """Return the calibration record of a library trained on every performer (outer folds)."""
     folds = heldout(takes, settings, cache, jobs, window_s, seed)

@@ -43,6 +43,9 @@ def parser():
     p.add_argument('--markdown', help='write the summary tables here')
     p.add_argument('--calibrate', metavar='LIBRARY',
                    help="write the chosen setting's calibration into this library's index")
+    p.add_argument('--merge', nargs='+', metavar='JSON',
+                   help='also merge the results of earlier runs (their --out files) over '
+                   'the same folds; choices are made again over every candidate')
     p.add_argument('--quiet', action='store_true')
     return p
 
@@ -65,6 +68,12 @@ def main(argv=None):
         takes = lopo.load_takes(args.data)
         report = lopo.run(takes, candidates, args.normalisers, args.windows, args.cache,
                           args.jobs, args.seed, say)
+        if args.merge:
+            earlier = [json.loads(pathlib.Path(f).read_text(encoding='utf-8'))
+                       for f in args.merge]
+            report = lopo.merge([_float_keys(r) for r in earlier] + [report])
+            candidates += [lopo.Settings(**c) for c in report['candidates']
+                           if c not in [lopo.asdict(x) for x in candidates]]
     except (ValueError, OSError) as exc:
         print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
         return 1
@@ -82,6 +91,14 @@ def main(argv=None):
     return 0
 
 
+def _float_keys(report):
+    """Restore the float quantile keys JSON turned into strings."""
+    for f in report['folds'].values():
+        for r in f['results'].values():
+            r['tradeoff'] = {float(q): v for q, v in r['tradeoff'].items()}
+    return report
+
+
 def calibrate(args, takes, candidates, report, say):
     """Write the chosen setting's calibration into the library --calibrate names."""
     key = report['choice']
@@ -92,8 +109,9 @@ def calibrate(args, takes, candidates, report, say):
     s = report['summaries']
     figures = {'choice': key, 'figures': {k: v for k, v in s[key].items() if k != 'per_class'},
                'nested': {k: v for k, v in s['nested'].items() if k != 'per_class'},
-               'candidates': list(args.settings), 'normalisers': args.normalisers,
-               'windows': args.windows, 'iterations': args.iterations}
+               'candidates': [lopo.Settings(**c).name for c in report['candidates']],
+               'normalisers': report['normalisers'],
+               'windows': report['windows'], 'iterations': args.iterations}
     try:
         record = lopo.write_calibration(args.calibrate, takes, settings, chosen['normaliser'],
                                         chosen['window_s'], args.cache, args.jobs, args.seed,
