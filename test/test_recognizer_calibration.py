@@ -108,6 +108,8 @@ def test_segment_mode_cuts_a_continuous_stream_and_logs_each_segment(node):
     assert probe.labels[-1] == 'squat1Reps'
     segment_lines = [t for t in lines.info_lines if t.startswith('segment ')]
     assert len(segment_lines) == len(probe.labels)
+    stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in probe.scores]
+    assert stamps == sorted(stamps) and stamps[0] < 1.0 + len(X) / LIB.rate_hz - 1.0
 
 
 @pytest.mark.parametrize('node', [{'log_period_s': 3600.0, 'publish_rate_hz': 0.0}],

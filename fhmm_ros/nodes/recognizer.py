@@ -180,7 +180,7 @@ class Recognizer(Node):
             self.stats.accepted += 1
             self._stamp_lag.append(self.get_clock().now().nanoseconds * 1e-9 - stamp)
             if closed is not None:
-                self._publish(closed, self._last_stamp_msg)
+                self._publish(closed, self._segment_stamp(closed, self._last_stamp_msg))
                 self.stats.segments += 1
             self._last_stamp_msg = stamp_msg
             if self.engine.mode == 'window':
@@ -221,6 +221,17 @@ class Recognizer(Node):
         self.pub_label.publish(String(data=result.label))
         self.stats.published += 1
         self._log_result(result)
+
+    def _segment_stamp(self, closed, fallback):
+        """Stamp a segment cut at a label change with its own last frame (it ends earlier)."""
+        if self.engine.boundaries != 'labels' or not 0 <= closed.stamp < 2 ** 31:
+            return fallback
+        sec = int(math.floor(closed.stamp))
+        stamp = type(fallback)() if fallback is not None else None
+        if stamp is None:
+            return fallback
+        stamp.sec, stamp.nanosec = sec, min(int(round((closed.stamp - sec) * 1e9)), 999999999)
+        return stamp
 
     def _log_result(self, result):
         """INFO per segment result; per window label change, at most one per log_period_s."""
