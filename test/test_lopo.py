@@ -207,5 +207,8 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold,
     assert [m.label for m in back] == [m.label for m in lib]      # models untouched
     engine = StreamRecognizer(back, mode='window', window_s=1.0)
     assert engine.threshold == record['threshold']['window'] > -math.inf
-    with pytest.raises(ValueError, match='labels'):
+    with pytest.raises(ValueError, match='not the calibrated'):   # other settings
         lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)
+    others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')
+    with pytest.raises(ValueError, match='labels'):
+        lopo.write_calibration(others.path, takes, chosen, window_s=1.0, cache=cache)

@@ -538,10 +538,15 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
     """
     from fhmm_ros.library import add_models, load_library
     from fhmm_ros.nodes.engine import RECORD
+    lib = load_library(folder)
+    for m in lib:
+        shape = (m.kind, m.chains, m.states, m.provenance.get('min_covar'))
+        if shape != (settings.kind, settings.chains, settings.states, settings.min_covar):
+            raise ValueError(f'{folder}: model {m.label!r} is {shape} (kind, chains, states, '
+                             f'variance floor), not the calibrated {settings.name}')
     record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed)
     if lopo_figures is not None:
         record['lopo'] = lopo_figures
-    lib = load_library(folder)
     if sorted(lib.labels) != sorted(record['offsets']):
         raise ValueError(f'{folder}: labels {lib.labels} differ from the calibrated ones '
                          f'{sorted(record["offsets"])}')
