@@ -4,8 +4,10 @@ End to end: held-out HDM05 takes replayed from a rosbag2 into the colcon-install
 A small library is trained on a few takes per class; other takes of the same classes, with
 1 s gaps between them, are written to a bag and replayed (faster than real time; the nodes
 go by stamps) into the installed recognizer in window and segment mode. Labels recorded from
-the topics are compared with the truth the bag records. Also: killing and restarting the
-recognizer mid-replay, signals, and the installed generator's output.
+the topics are compared with the truth the bag records. The same takes back to back (one
+continuous stream) in segment mode with label boundaries: the node cuts and labels exactly as
+the engine does offline. Also: killing and restarting the recognizer mid-replay, signals, and
+the installed generator's output.
 """
 import json
 import os
@@ -262,6 +264,56 @@ def test_replay_into_installed_recognizer_in_both_modes(colcon_install, held_out
     assert agree >= 0.9, RESULTS
     assert segment_accuracy >= 0.7, RESULTS
     assert window_accuracy >= 0.6, RESULTS
+
+
+def test_a_continuous_bag_is_cut_by_labels_exactly_as_the_engine_cuts_it(
+        colcon_install, held_out, tmp_path):
+    """mocap2bag's back-to-back bag into segment mode with label boundaries: node == engine."""
+    from fhmm_ros.mocap import Motion
+    from fhmm_ros.mocap.bag import write_bag
+    from fhmm_ros.nodes.engine import StreamRecognizer
+    lib_dir, _, records = held_out
+    names = load_robot().joint_names
+    motions = [Motion(joint_names=names, positions=r['positions'], rate=30.0, label=r['label'])
+               for r in sorted(records, key=lambda r: r['start'])]
+    bag = tmp_path / 'continuous'
+    stored = write_bag(motions, bag)
+    lib = load_library(lib_dir)
+    engine = StreamRecognizer(lib, mode='segment', window_s=1.0, gap_s=0.5,
+                              boundaries='labels', threshold=THRESHOLD)
+    expected = []
+    for k, y in enumerate(np.concatenate([m.positions for m in motions])):
+        closed = engine.push(stored[0]['start_ns'] * 1e-9 + k / 30.0, y)
+        if closed is not None:
+            expected.append((closed.stamp, closed.label))
+    closed = engine.end_segment()
+    expected.append((closed.stamp, closed.label))
+    assert len(expected) > len({r['label'] for r in records}) // 2, 'engine did not cut'
+    recorder = Recorder(['recognizer'])
+    node = start(colcon_install, 'recognizer',
+                 ['--ros-args', f'-p models_dir:={lib_dir}', '-p mode:=segment',
+                  '-p boundaries:=labels', '-p window_s:=1.0', '-p gap_s:=0.5',
+                  f'-p threshold:={THRESHOLD}', '-p qos.reliability:=reliable'],
+                 tmp_path / 'node.log')
+    try:
+        assert recorder.wait(recorder.connected, 30.0), 'recognizer did not come up'
+        player = replay(bag, SPEED, 1, tmp_path / 'replay.log')
+        assert player.wait(timeout=120) == 0, (tmp_path / 'replay.log').read_text()
+        got = recorder.labels['recognizer']
+        assert recorder.wait(lambda: len(got) >= len(expected), 10.0), (got, expected)
+        rc = stop(node)
+    finally:
+        if node.poll() is None:
+            stop(node, signal.SIGKILL)
+        recorder.close()
+    assert_clean_exit(rc, tmp_path / 'node.log')
+    published = [(seconds(m.header.stamp), x) for m, (_, x) in
+                 zip(recorder.scores['recognizer'], recorder.labels['recognizer'])]
+    assert [x for _, x in published] == [x for _, x in expected]
+    np.testing.assert_allclose([t for t, _ in published], [t for t, _ in expected], atol=1e-6)
+    RESULTS.update({'continuous_segments': len(published), 'continuous_takes': len(stored)})
+    print('\nE2E continuous', json.dumps(RESULTS))
+    assert 'segment ' in (tmp_path / 'node.log').read_text(), 'no INFO line per segment'
 
 
 def test_recognizer_killed_and_restarted_mid_replay_resumes(colcon_install, held_out, tmp_path):
