@@ -50,6 +50,7 @@ setup(
             'render = fhmm_ros.tools.render:main',
             'retarget_check = fhmm_ros.tools.retarget_check:main',
             'evaluate_generation = fhmm_ros.tools.evaluate_generation:main',
+            'evaluate_lopo = fhmm_ros.tools.evaluate_lopo:main',
         ],
     },
 )

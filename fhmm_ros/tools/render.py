@@ -5,9 +5,11 @@ Draw a take or a generated motion: the actor as a stick figure above the OP3 (Mu
     MUJOCO_GL=egl python -m fhmm_ros.tools.render --label squat1Reps -o squat_gen.png
 
 A take (.amc) is retargeted (default IK, --retarget map for the map) and drawn beside the
-actor at the same instants and from the same view; a library label draws the greedy output of
-that model (fhmm_ros.core.generation.greedy_generate), robot only. Exit status 0, or 2 on bad
-input.
+actor at the same instants and from the same view. A library label draws the robot alone
+performing that model's motion as the generator node commands it (its default method and
+limits, fhmm_ros.core.trajectory): by default as executed by the simulated robot on a fixed
+base (fhmm_ros.sim), with --executed command the commanded positions, with --executed free
+the free-standing robot (which has no balance control). Exit status 0, or 2 on bad input.
 """
 import argparse
 import os
@@ -28,6 +30,9 @@ def parser():
     p.add_argument('--gif-step', type=int, default=2, help='every n-th frame in the GIF (2)')
     p.add_argument('--retarget', choices=('ik', 'map'), default='ik')
     p.add_argument('--title', default=None)
+    p.add_argument('--executed', choices=('fixed', 'free', 'command'), default='fixed',
+                   help='for --label: the simulated robot on a fixed base (default), '
+                   'free-standing, or the commanded positions')
     return p
 
 
@@ -41,20 +46,26 @@ def take_motion(path, rate, method):
     return motion.positions, rate, read_amc(path, skeleton), os.path.basename(str(path))
 
 
-def generated_motion(label, library):
-    """Return (positions, rate, None, title) of a library model's greedy output."""
-    from fhmm_ros.core.generation import greedy_generate
+def generated_motion(label, library, executed='fixed'):
+    """Return (positions, rate, None, title) of a library motion as the robot performs it."""
     from fhmm_ros.library import load_library
     from fhmm_ros.mocap import load_robot
+    from fhmm_ros.sim.robot_sim import RobotSim
+    from fhmm_ros.sim.rollout import execute, generated, plan_of
     lib = load_library(library)
-    entry = lib[label]
     robot = load_robot()
-    X = greedy_generate(entry.model)
-    missing = [n for n in robot.joint_names if n not in entry.joint_names]
+    missing = [n for n in robot.joint_names if n not in lib.joint_names]
     if missing:
-        raise ValueError(f'model {label!r} lacks joints {missing}')
-    columns = [list(entry.joint_names).index(n) for n in robot.joint_names]
-    return robot.clamp(X[:, columns]), entry.rate_hz, None, f'generated: {label}'
+        raise ValueError(f'library lacks joints {missing}')
+    trajectory = generated(lib, robot, label)
+    if executed == 'command':
+        to_robot = [list(lib.joint_names).index(n) for n in robot.joint_names]
+        return trajectory.positions[:, to_robot], lib.rate_hz, None, f'commanded: {label}'
+    sim = RobotSim(robot.joint_names, fixed_base=executed == 'fixed')
+    rollout = execute(sim, plan_of(trajectory, robot))
+    base = 'fixed base' if executed == 'fixed' else 'free-standing'
+    return (rollout.measured, lib.rate_hz, None,
+            f'simulated OP3 ({base}) performing {label}')
 
 
 def main(argv=None):
@@ -69,7 +80,8 @@ def main(argv=None):
         if args.take is not None:
             positions, rate, take, title = take_motion(args.take, args.rate, args.retarget)
         else:
-            positions, rate, take, title = generated_motion(args.label, args.library)
+            positions, rate, take, title = generated_motion(args.label, args.library,
+                                                            args.executed)
     except (MocapError, ValueError, KeyError) as exc:
         print(f'render: error: {exc}', file=sys.stderr)
         return 2
