@@ -1,5 +1,5 @@
 """
-Per-frame cost of the recognizer's engine (fhmm_ros.nodes.engine), now against a baseline.
+Per-frame cost of the recognizer's engine (fhmm_ros.core.engine), now against a baseline.
 
 The baseline is the engine as committed at --baseline REF (git show), loaded in this same
 process, on the same library and stream: window mode (a result every frame, as
@@ -16,16 +16,21 @@ import sys
 import tempfile
 import time
 
+from fhmm_ros.core import engine as current
 from fhmm_ros.library import load_library
-from fhmm_ros.nodes import engine as current
 import numpy as np
 
 
 def baseline_engine(ref):
     """Import the engine module as it was at git ref `ref`."""
     root = pathlib.Path(__file__).resolve().parents[1]
-    text = subprocess.run(['git', 'show', f'{ref}:fhmm_ros/nodes/engine.py'], cwd=root,
-                          check=True, capture_output=True, text=True).stdout
+    for where in ('fhmm_ros/core/engine.py', 'fhmm_ros/nodes/engine.py'):  # it moved to core
+        shown = subprocess.run(['git', 'show', f'{ref}:{where}'], cwd=root,
+                               capture_output=True, text=True)
+        if shown.returncode == 0:
+            break
+    shown.check_returncode()
+    text = shown.stdout
     path = pathlib.Path(tempfile.mkdtemp()) / 'engine_baseline.py'
     path.write_text(text)
     spec = importlib.util.spec_from_file_location('engine_baseline', path)

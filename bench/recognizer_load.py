@@ -176,7 +176,7 @@ def time_in_process(rate, mode, seconds=10.0):
     """Return (µs per message in StreamRecognizer.push, µs per Recognizer._on_joint_state)."""
     import rclpy
     from fhmm_ros.library import load_library
-    from fhmm_ros.nodes.engine import StreamRecognizer
+    from fhmm_ros.core.engine import StreamRecognizer
     from fhmm_ros.nodes.recognizer import Recognizer
     from rclpy.parameter import Parameter
     from sensor_msgs.msg import JointState

@@ -271,7 +271,7 @@ def test_a_continuous_bag_is_cut_by_labels_exactly_as_the_engine_cuts_it(
     """mocap2bag's back-to-back bag into segment mode with label boundaries: node == engine."""
     from fhmm_ros.mocap import Motion
     from fhmm_ros.mocap.bag import write_bag
-    from fhmm_ros.nodes.engine import StreamRecognizer
+    from fhmm_ros.core.engine import StreamRecognizer
     lib_dir, _, records = held_out
     names = load_robot().joint_names
     motions = [Motion(joint_names=names, positions=r['positions'], rate=30.0, label=r['label'])

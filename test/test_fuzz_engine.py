@@ -9,8 +9,8 @@ after a restart scores a clean motion exactly as a fresh engine does.
 """
 import math
 
+from fhmm_ros.core.engine import Rejected, StreamRecognizer
 from fhmm_ros.library import load_library
-from fhmm_ros.nodes.engine import Rejected, StreamRecognizer
 from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest

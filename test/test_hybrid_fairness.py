@@ -11,7 +11,7 @@ import json
 from fhmm_ros import library
 from fhmm_ros.core import FactorialHMM, GaussianHMM
 from fhmm_ros.core.emissions import joint_means
-from fhmm_ros.nodes.engine import StreamRecognizer
+from fhmm_ros.core.engine import StreamRecognizer
 from fhmm_ros.tools import classify
 import numpy as np
 import pytest

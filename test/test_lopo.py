@@ -7,9 +7,9 @@ the recognizer's engine).
 import math
 
 from fhmm_ros.core import GaussianHMM
+from fhmm_ros.core.engine import RECORD, StreamRecognizer
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library import add_models, Library, load_library, MotionModel
-from fhmm_ros.nodes.engine import RECORD, StreamRecognizer
 import numpy as np
 import pytest
 

@@ -1,7 +1,7 @@
 """The recognizer's ROS-free stream logic against batch scoring of the same frames."""
 from fhmm_ros.core import FactorialHMM
+from fhmm_ros.core.engine import Rejected, StreamRecognizer
 from fhmm_ros.library import Library, MotionModel
-from fhmm_ros.nodes.engine import Rejected, StreamRecognizer
 import numpy as np
 import pytest
 

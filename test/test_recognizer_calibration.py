@@ -2,8 +2,8 @@
 import shutil
 import time
 
+from fhmm_ros.core.engine import RECORD
 from fhmm_ros.library import add_models, default_library_path, load_library
-from fhmm_ros.nodes.engine import RECORD
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter

@@ -5,7 +5,7 @@ Folds: train on every performer but one (HDM05: bd, bk, dg), test on every take 
 left out. Per fold and setting this measures per-take accuracy (classify: the whole take,
 model start states), per-class accuracy, confusions, and the stream figures: the held-out
 performer's takes concatenated in a seeded shuffled order into one continuous 30 Hz stream,
-scored by the recognizer node's own engine (fhmm_ros.nodes.engine) in window mode (a result
+scored by the recognizer node's own engine (fhmm_ros.core.engine) in window mode (a result
 every publish period, counted from 1 s into each take) and in segment mode with automatic
 boundaries (per-segment accuracy, boundary error).
 
@@ -26,8 +26,8 @@ import math
 import pathlib
 import re
 
+from fhmm_ros.core.engine import StreamRecognizer, UNKNOWN
 from fhmm_ros.library import load_library
-from fhmm_ros.nodes.engine import StreamRecognizer, UNKNOWN
 import numpy as np
 from scipy.optimize import minimize
 
@@ -537,7 +537,7 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
     (e.g. by build_default_library). Only its index is rewritten (add_models with no model).
     """
     from fhmm_ros.library import add_models, load_library
-    from fhmm_ros.nodes.engine import RECORD
+    from fhmm_ros.core.engine import RECORD
     lib = load_library(folder)
     for m in lib:
         shape = (m.kind, m.chains, m.states, m.provenance.get('min_covar'))

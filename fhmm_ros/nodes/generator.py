@@ -20,12 +20,12 @@ import time
 
 from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from fhmm_ros.core.engine import UNKNOWN
 from fhmm_ros.core.trajectory import (DEFAULT_METHOD, generate, lead_in_from, LIMITS, limits_for,
                                       METHODS)
 from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_robot
 from fhmm_ros.nodes import common
-from fhmm_ros.nodes.engine import UNKNOWN
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node

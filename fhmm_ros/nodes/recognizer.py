@@ -15,10 +15,10 @@ import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from fhmm_ros.core.engine import (BOUNDARIES, calibration, MODES, RECORD, Rejected,
+                                  StreamRecognizer)
 from fhmm_ros.library import load_library
 from fhmm_ros.nodes import common
-from fhmm_ros.nodes.engine import BOUNDARIES, calibration, MODES, RECORD, Rejected, \
-    StreamRecognizer
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node

@@ -19,8 +19,8 @@ import pathlib
 import sys
 import time
 
+from fhmm_ros.core.engine import RECORD
 from fhmm_ros.experiments import lopo
-from fhmm_ros.nodes.engine import RECORD
 
 
 def parser():
