@@ -121,9 +121,15 @@ def test_window_mode_labels_a_motion_mid_stream(recognizer):
 @pytest.mark.parametrize('recognizer', [{'publish_rate_hz': 5.0}], indirect=True)
 def test_likelihoods_name_every_model_and_carry_the_input_stamp(recognizer):
     node, probe = recognizer
-    last = probe.stream(motion('kickLFront1Reps'), start_s=100.0)
-    assert probe.wait_for(lambda: probe.scores and
-                          abs(seconds(probe.scores[-1].header.stamp) - last) < 1e-6)
+    X = motion('kickLFront1Reps')
+    last = probe.stream(X, start_s=100.0)
+    # every frame taken in, and every result the node published received
+    assert probe.wait_for(lambda: node.stats.accepted == len(X) and node.stats.published > 0
+                          and len(probe.scores) == node.stats.published)
+    inputs = 100.0 + np.arange(len(X)) / RATE
+    for m in probe.scores:
+        assert np.min(np.abs(inputs - seconds(m.header.stamp))) < 1e-6, 'an input stamp'
+    assert last - seconds(probe.scores[-1].header.stamp) < 0.2 + 1e-6, 'one period at most'
     msg = probe.scores[-1]
     assert list(msg.name) == LIB.labels
     assert len(msg.position) == len(msg.velocity) == len(LIB)
