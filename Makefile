@@ -6,7 +6,7 @@ PY312 := $(shell for p in $$HOME/.pyenv/versions/3.12.*/bin/python3 python3.12; 
 STAMP := $(VENV)/.fhmm_ros-installed
 RUN := source $(VENV)/bin/activate && export AMENT_PREFIX_PATH=$$VIRTUAL_ENV &&
 
-.PHONY: venv demo test lint bench lock clean
+.PHONY: venv demo imitation test lint bench lock clean
 
 venv: $(STAMP)
 
@@ -17,8 +17,17 @@ $(STAMP): requirements.txt setup.py package.xml
 	$(VENV)/bin/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	touch $@
 
+# The ROS demo (recognise and perform the library's motions), then the closed imitation loop:
+# recorded human takes -> recognizer -> generator -> simulated OP3 -> recognizer.
 demo: $(STAMP)
-	$(RUN) export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST && python -m fhmm_ros.tools.ros_demo
+	$(RUN) export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST MUJOCO_GL=egl && \
+	  python -m fhmm_ros.tools.ros_demo && \
+	  python -m fhmm_ros.tools.imitation_demo --labels squat1Reps kickLFront1Reps \
+	    throwBasketball rotateArmsBothBackward1Reps
+
+imitation: $(STAMP)
+	$(RUN) export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST MUJOCO_GL=egl && \
+	  python -m fhmm_ros.tools.imitation_demo
 
 test: $(STAMP)
 	$(RUN) python -m pytest -q $(PYTEST_ARGS)
