@@ -2,6 +2,7 @@
 import signal
 import sys
 
+from diagnostic_msgs.msg import DiagnosticArray, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -118,6 +119,14 @@ def summary(prefix, values):
 def text(value):
     """Format a diagnostic value."""
     return f'{value:.6g}' if isinstance(value, float) else str(value)
+
+
+def publish_status(node, publisher, status, values):
+    """Publish one DiagnosticStatus carrying values {key: value}, stamped now."""
+    status.values = [KeyValue(key=k, value=text(v)) for k, v in values.items()]
+    array = DiagnosticArray(status=[status])
+    array.header.stamp = node.get_clock().now().to_msg()
+    publisher.publish(array)
 
 
 def _ignore_stop_signals():

@@ -19,7 +19,7 @@ perform).
 import time
 
 from builtin_interfaces.msg import Duration
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from fhmm_ros.core.engine import UNKNOWN
 from fhmm_ros.core.trajectory import (DEFAULT_METHOD, generate, lead_in_from, LIMITS, limits_for,
                                       METHODS)
@@ -246,10 +246,7 @@ class Generator(Node):
                       'joint_states_refused': self.bad_joint_states,
                       'commands_rejected': self.stats.rejected}
             values.update({f'rejected.{r}': n for r, n in self.stats.reasons.items()})
-            status.values = [KeyValue(key=k, value=common.text(v)) for k, v in values.items()]
-            array = DiagnosticArray(status=[status])
-            array.header.stamp = self.get_clock().now().to_msg()
-            self.pub_diag.publish(array)
+            common.publish_status(self, self.pub_diag, status, values)
         except Exception as exc:
             self.get_logger().error(f'diagnostics failed: {exc}', throttle_duration_sec=5.0)
 

@@ -14,7 +14,7 @@ import collections
 import math
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from fhmm_ros.core.engine import (BOUNDARIES, calibration, MODES, RECORD, Rejected,
                                   StreamRecognizer)
 from fhmm_ros.library import load_library
@@ -312,10 +312,7 @@ class Recognizer(Node):
             values.update({f'rejected.{r}': n for r, n in self.stats.reasons.items()})
             values.update(common.summary('latency_ms', latency))
             values.update(common.summary('stamp_age_ms', lag))
-            status.values = [KeyValue(key=k, value=common.text(v)) for k, v in values.items()]
-            array = DiagnosticArray(status=[status])
-            array.header.stamp = self.get_clock().now().to_msg()
-            self.pub_diag.publish(array)
+            common.publish_status(self, self.pub_diag, status, values)
         except Exception as exc:
             self.get_logger().error(f'diagnostics failed: {exc}', throttle_duration_sec=5.0)
 

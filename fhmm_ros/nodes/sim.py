@@ -14,7 +14,7 @@ is read on that same time line.
 import math
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from fhmm_ros.mocap import load_robot
 from fhmm_ros.nodes import common
 from fhmm_ros.sim.robot_sim import RobotSim
@@ -219,10 +219,7 @@ class Sim(Node):
                       'trajectories_accepted': self.stats.accepted,
                       'trajectories_refused': self.stats.rejected}
             values.update({f'refused.{r}': n for r, n in self.stats.reasons.items()})
-            status.values = [KeyValue(key=k, value=common.text(v)) for k, v in values.items()]
-            array = DiagnosticArray(status=[status])
-            array.header.stamp = self.get_clock().now().to_msg()
-            self.pub_diag.publish(array)
+            common.publish_status(self, self.pub_diag, status, values)
         except Exception as exc:
             self.get_logger().error(f'diagnostics failed: {exc}', throttle_duration_sec=5.0)
 

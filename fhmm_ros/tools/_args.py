@@ -1,10 +1,29 @@
-"""Command-line pieces shared by the training tools: option types and the job runner."""
+"""Command-line pieces shared by the tools: option types, the job runner, the HDM05 folder."""
 import argparse
 import os
+import pathlib
 
 from fhmm_ros.training.jobs import Runner
 
 SCHEDULER_ENV = 'DASK_SCHEDULER_ADDRESS'
+
+
+def find_hdm05(explicit=None):
+    """
+    Return the HDM05 folder, or None when there is none.
+
+    explicit if given, else $FHMM_HDM05, else a shared/data/hdm05 above the package or the
+    working folder.
+    """
+    if explicit:
+        return pathlib.Path(explicit)
+    if os.environ.get('FHMM_HDM05'):
+        return pathlib.Path(os.environ['FHMM_HDM05'])
+    places = [pathlib.Path(__file__).resolve(), pathlib.Path.cwd().resolve()]
+    candidates = [p / 'shared' / 'data' / 'hdm05' for place in places
+                  for p in [place] + list(place.parents)]
+    candidates.append(pathlib.Path('/work/shared/data/hdm05'))
+    return next((c for c in candidates if (c / 'asf').is_dir()), None)
 
 
 def positive_int(text):

@@ -11,12 +11,11 @@ byte-identical files, whatever --jobs or --scheduler. The models derive from HDM
 its CC BY-SA 3.0 attribution.
 """
 import argparse
-import os
 import pathlib
 import sys
 import time
 
-from fhmm_ros.tools._args import add_runner_arguments, runner_of
+from fhmm_ros.tools._args import add_runner_arguments, find_hdm05, runner_of
 from fhmm_ros.training.build import default_settings, train_with_settings
 from fhmm_ros.training.data import dataset_motions, take_name
 
@@ -50,16 +49,6 @@ def description(s):
             f'{takes} of actors bd, bk, dg at {s["rate_hz"]:g} Hz, {s["iterations"]} EM '
             f'iterations{floor}, seed {s["seed"]}. Regenerate with python -m '
             'fhmm_ros.tools.build_default_library.')
-
-
-def find_hdm05():
-    """Return $FHMM_HDM05, else a shared/data/hdm05 beside or above the checkout."""
-    if os.environ.get('FHMM_HDM05'):
-        return pathlib.Path(os.environ['FHMM_HDM05'])
-    here = pathlib.Path(__file__).resolve()
-    candidates = [p / 'shared' / 'data' / 'hdm05' for p in here.parents]
-    candidates.append(pathlib.Path('/work/shared/data/hdm05'))
-    return next((c for c in candidates if (c / 'asf').is_dir()), None)
 
 
 def main(argv=None):

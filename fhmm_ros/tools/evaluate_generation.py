@@ -15,8 +15,7 @@ import pathlib
 import sys
 
 from fhmm_ros.experiments import generation_eval
-from fhmm_ros.tools.build_default_library import find_hdm05
-from fhmm_ros.tools.train import positive_int
+from fhmm_ros.tools._args import find_hdm05, positive_int
 
 FIGURES = {'squat1Reps': ('l_hip_pitch', 'l_knee', 'l_sho_pitch'),
            'kickLFront1Reps': ('l_hip_pitch', 'l_knee', 'r_sho_roll')}

@@ -28,6 +28,7 @@ import sys
 import tempfile
 import time
 
+from fhmm_ros.tools._args import find_hdm05
 import numpy as np
 
 NODE_ARGS = {
@@ -291,19 +292,6 @@ def parser():
     return p
 
 
-def find_hdm05(explicit):
-    """Return the HDM05 folder: explicit, $FHMM_HDM05, or a shared/data/hdm05 above here."""
-    if explicit:
-        return pathlib.Path(explicit)
-    if os.environ.get('FHMM_HDM05'):
-        return pathlib.Path(os.environ['FHMM_HDM05'])
-    here = pathlib.Path.cwd().resolve()
-    for parent in [here] + list(here.parents):
-        if (parent / 'shared' / 'data' / 'hdm05' / 'asf').is_dir():
-            return parent / 'shared' / 'data' / 'hdm05'
-    return pathlib.Path('/work/shared/data/hdm05')
-
-
 def main(argv=None):
     """Run the demo (or the table); exit 0 when every stage ran, 1 otherwise."""
     args = parser().parse_args(argv)
@@ -317,8 +305,13 @@ def main(argv=None):
                                        generate_kwargs={'max_velocity': args.max_velocity},
                                        labels=labels)))
         return 0
-    rows, codes, drops = run(find_hdm05(args.hdm05), labels, performer=args.performer,
-                             free=args.free, speed=args.speed)
+    hdm05 = find_hdm05(args.hdm05)
+    if hdm05 is None:
+        print('imitation_demo: error: HDM05 not found; pass --hdm05 or set FHMM_HDM05',
+              file=sys.stderr)
+        return 1
+    rows, codes, drops = run(hdm05, labels, performer=args.performer, free=args.free,
+                             speed=args.speed)
     ok = sum(r['robot'] == r['commanded'] is not None for r in rows)
     human = sum(r['human'] == r['truth'] for r in rows)
     print(f'human recognised {human}/{len(rows)}; robot recognised as commanded {ok}/'
