@@ -3,21 +3,26 @@ Regenerate the default model library shipped in fhmm_ros/models/default/ from HD
 
     python -m fhmm_ros.tools.build_default_library [--data ../shared/data/hdm05] [--jobs 2]
 
-The settings live in fhmm_ros/data/default_library.yaml (today: FHMMs of 2 chains x 15
-left-to-right states, one per HDM05 class, every take at 30 Hz, exactly 100 EM iterations,
-seed 0; a take shorter than 15 frames cannot train a 15-state left-to-right chain: it is
-skipped and listed in the provenance). Deterministic: the same data, settings and numpy give
-byte-identical files, whatever --jobs or --scheduler. The models derive from HDM05 and carry
-its CC BY-SA 3.0 attribution.
+The settings live in fhmm_ros/data/default_library.yaml, where leave-one-performer-out chose
+them (docs/results.md): the model per HDM05 class, its variance floor, every take at 30 Hz,
+exactly 100 EM iterations, seed 0 (a take shorter than the states cannot train a
+left-to-right chain: it is skipped and listed in the provenance). With a `recognition`
+section the index also gets the recognizer's calibration (unknown thresholds, window length,
+segment cut lag) from the held-out scores of LOPO folds trained with the same settings
+(fhmm_ros.experiments.lopo.write_calibration), and the LOPO figures of the choice. Deterministic:
+the same data, settings and numpy give byte-identical files, whatever --jobs or --scheduler.
+The models derive from HDM05 and carry its CC BY-SA 3.0 attribution.
 """
 import argparse
 import pathlib
 import sys
+import tempfile
 import time
 
 from fhmm_ros.tools._args import add_runner_arguments, find_hdm05, runner_of
 from fhmm_ros.training.build import default_settings, train_with_settings
 from fhmm_ros.training.data import dataset_motions, take_name
+import numpy as np
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / 'models' / 'default'
 ATTRIBUTION = """# Attribution and licence of the default models
@@ -51,6 +56,21 @@ def description(s):
             'fhmm_ros.tools.build_default_library.')
 
 
+def calibrate(out, data, s, cache, jobs):
+    """Write the recognition record (unknown thresholds, window, cut lag) by LOPO folds."""
+    from fhmm_ros.experiments import lopo
+    rec = s['recognition']
+    takes = [(label, name, lopo.performer_of(name), np.asarray(m.positions), m)
+             for label, items in sorted(data.items()) for name, m in items]
+    settings = lopo.Settings(kind=s['model'], chains=s['chains'] if s['model'] == 'fhmm' else 1,
+                             states=s['states'], iterations=s['iterations'],
+                             min_covar=s['min_covar'], seed=s['seed'], topology=s['topology'])
+    with tempfile.TemporaryDirectory() as scratch:
+        lopo.write_calibration(out, takes, settings, rec['normaliser'], rec['window_s'],
+                               cache=cache or scratch, jobs=jobs, seed=s['seed'],
+                               lopo_figures=rec.get('lopo'))
+
+
 def main(argv=None):
     """Train the default library and write it; return the exit status."""
     p = argparse.ArgumentParser(prog='build_default_library',
@@ -59,6 +79,9 @@ def main(argv=None):
                    help='HDM05 folder (default: $FHMM_HDM05 or ../shared/data/hdm05)')
     p.add_argument('--out', type=pathlib.Path, default=OUT,
                    help=f'library folder to write (default: {OUT})')
+    p.add_argument('--cache', type=pathlib.Path, default=None,
+                   help='folder of the fold libraries the calibration trains (default: a '
+                   'temporary one)')
     add_runner_arguments(p, jobs=2)
     args = p.parse_args(argv)
     data_root = args.data or find_hdm05()
@@ -74,6 +97,8 @@ def main(argv=None):
         with runner_of(args) as runner:
             lib = train_with_settings(data, args.out, s, jobs=runner, progress=not args.quiet,
                                       attribution=ATTRIBUTION, description=description(s))
+        if s.get('recognition'):
+            calibrate(args.out, data, s, args.cache, args.jobs)
     except (ValueError, OSError, RuntimeError) as exc:
         print(f'build_default_library: error: {exc}', file=sys.stderr)
         return 1
