@@ -2,22 +2,27 @@
 # `ros2 param describe /recognizer <name>` and docs/ros.md). Start with
 #   ros2 run fhmm_ros recognizer --ros-args --params-file config/fhmm_ros.yaml
 # or `ros2 launch fhmm_ros fhmm_ros.launch.py`, which passes this file to both nodes.
-recognizer:
+# Keys /**/recognizer and /**/generator reach the nodes in any namespace (imitation.launch.py
+# runs them under /human and /robot).
+/**/recognizer:
   ros__parameters:
     models_dir: ''            # '' = the default HDM05 library shipped inside the package
     mode: window              # window (sliding, mid-stream) | segment (since ~/reset or a gap)
-    window_s: 2.0             # window length, seconds (window mode)
-    n_filters: 4              # staggered filters: window spans 1.5 .. 2.0 s
+    window_s: 0.0             # window length, seconds; 0 = the library's calibrated one (1 s)
+    n_filters: 4              # staggered filters: window spans 0.75 .. 1 x window_s
     publish_rate_hz: 10.0     # results per second of stream time (window mode); 0 = every frame
-    threshold: -100.0         # best model's log-likelihood per frame below this -> "unknown"
+    threshold: -1.0e+9        # -1e9 = the library's calibrated threshold per mode -> "unknown"
     min_duration_s: 0.5       # stream time scored before a label is published
     gap_s: 0.5                # a stamp jump or silence longer than this ends a segment
+    boundaries: gap           # segment mode: gap | labels (also cut where the window label changes)
+    hold_s: 0.3               # boundaries labels: how long a new label must hold
+    log_period_s: 1.0         # INFO per segment; per window label change at most this often
     max_abs_position: 20.0    # |position| above this (rad) is refused as out_of_range
     diagnostics_period_s: 1.0
     qos:
       reliability: best_effort   # matches reliable and best-effort joint_states publishers
       depth: 100
-generator:
+/**/generator:
   ros__parameters:
     models_dir: ''
     robot: ''                 # '' = ROBOTIS OP3 joint limits shipped inside the package
