@@ -241,7 +241,7 @@ def test_default_library_has_every_hdm05_class_with_attribution():
     assert len(lib.joint_names) == 20 and lib.rate_hz == 30.0
     assert 'CC BY-SA 3.0' in lib.attribution and 'Müller' in lib.attribution
     for m in lib:
-        assert (m.kind, m.chains, m.states, m.topology) == ('fhmm', 2, 15, 'left-to-right')
+        assert m.topology == 'left-to-right'   # kind and size: test_default_library.py
         assert m.licence == 'CC-BY-SA-3.0'
         assert m.provenance['iterations'] == 100 and m.provenance['seed'] == 0
         assert np.isfinite(m.provenance['final_log_likelihood'])

@@ -14,9 +14,10 @@ one process group, stopped with one SIGINT at the end:
                      -> /robot/joint_trajectory
   /robot/sim         -> /robot/joint_states, /robot/sim/base_pose
   /robot/recognizer  (segment mode) on /robot/joint_states -> /robot/recognizer/label
-The demo ends the robot recognizer's segment (~/reset) when the trajectory's first point is
-reached and again at its last point, so it scores exactly the motion the robot performed, and
-prints what each stage saw. The default library was trained on all HDM05 takes: the human
+The demo ends the robot recognizer's segment (~/reset) when the motion starts (after the
+generator's lead-in from the robot's pose: the motion's duration is known from the library)
+and again at its last point, so it scores exactly the motion the robot performed, and prints
+what each stage saw. The default library was trained on all HDM05 takes: the human
 stage sees training data; the robot's motion is new to it.
 """
 import argparse
@@ -169,7 +170,7 @@ def write_bag(take, folder, rate_hz):
     return bag
 
 
-def imitate_take(pipe, bag, truth, speed=1.0, free=False):
+def imitate_take(pipe, bag, truth, speed=1.0, free=False, motion_s=None):
     """Replay one take and follow it through the loop; return what each stage saw."""
     seen = {'truth': truth, 'human': None, 'commanded': None, 'robot': None, 'fell': None,
             'tracking_rms': None}
@@ -191,9 +192,12 @@ def imitate_take(pipe, bag, truth, speed=1.0, free=False):
         tfs = [p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in msg.points]
         print(f'  generator: {len(msg.points)} points over {tfs[-1]:.2f} s on '
               f'/robot/joint_trajectory')
-        start, end = t_rx + tfs[0], t_rx + tfs[-1]
-        pipe.wait(lambda: stamp_s(pipe.robot_states[-1]) >= start, tfs[0] / speed + 30.0)
-        pipe.call(pipe.robot_reset)      # the robot's segment starts at the first point
+        # the motion itself follows the generator's lead-in from the robot's pose: its
+        # duration is the library motion's (the same pipeline as the node's)
+        first = max(tfs[0], tfs[-1] - (motion_s or {}).get(seen['commanded'], tfs[-1]))
+        start, end = t_rx + first, t_rx + tfs[-1]
+        pipe.wait(lambda: stamp_s(pipe.robot_states[-1]) >= start, first / speed + 30.0)
+        pipe.call(pipe.robot_reset)      # the robot's segment starts with the motion
         errors = []
         done = False
 
@@ -202,7 +206,7 @@ def imitate_take(pipe, bag, truth, speed=1.0, free=False):
             if rms not in (None, 'nan'):
                 errors.append(float(rms))
             return stamp_s(pipe.robot_states[-1]) >= end
-        done = pipe.wait(finished, (tfs[-1] - tfs[0]) / speed + 30.0)
+        done = pipe.wait(finished, (tfs[-1] - first) / speed + 30.0)
         answer = pipe.call(pipe.robot_reset)
         if done and answer and answer.startswith('segment ended: '):
             seen['robot'] = answer[len('segment ended: '):].split(' over ')[0]
@@ -243,7 +247,11 @@ def count_drops(pipe):
 def run(hdm05, labels, performer='dg', free=False, speed=1.0, out=sys.stdout):
     """Run the closed loop on one take per label; return (rows, exit codes, drops)."""
     from fhmm_ros.library import load_library
+    from fhmm_ros.mocap import load_robot
+    from fhmm_ros.sim.rollout import generated
     lib = load_library()
+    robot = load_robot()
+    motion_s = {m.label: generated(lib, robot, m.label).duration for m in lib}
     rows, codes, drops = [], {}, None
     with tempfile.TemporaryDirectory(prefix='imitation_') as tmp:
         bags = []
@@ -258,7 +266,8 @@ def run(hdm05, labels, performer='dg', free=False, speed=1.0, out=sys.stdout):
                 raise RuntimeError(f'the nodes did not come up; logs in {tmp}')
             for label, take, bag in bags:
                 print(f'{take.name}: a human performs {label}', file=out, flush=True)
-                seen = imitate_take(pipe, bag, label, speed=speed, free=free)
+                seen = imitate_take(pipe, bag, label, speed=speed, free=free,
+                                    motion_s=motion_s)
                 verdict = 'imitated' if seen['robot'] == seen['commanded'] is not None else \
                     'NOT imitated'
                 print(f'  -> commanded {seen["commanded"]}, robot recognised as '

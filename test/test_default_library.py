@@ -1,0 +1,51 @@
+"""The shipped library is what its settings file says; the shipped config keeps its calibration."""
+import pathlib
+
+from fhmm_ros.core.engine import RECORD
+from fhmm_ros.library import load_library
+from fhmm_ros.training.build import default_settings
+import pytest
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+
+CONFIG = pathlib.Path(__file__).resolve().parents[1] / 'config' / 'fhmm_ros.yaml'
+
+
+def test_default_library_has_the_settings_of_its_settings_file():
+    s, lib = default_settings(), load_library()
+    for m in lib:
+        assert (m.kind, m.states, m.topology) == (s['model'], s['states'], s['topology'])
+        assert m.provenance['min_covar'] == s['min_covar']
+        assert m.provenance['max_iterations'] == s['iterations']
+        assert 'durations' in m.provenance and 'end_states' in m.provenance
+    assert lib.rate_hz == s['rate_hz']
+
+
+def test_default_library_carries_the_calibration_and_how_it_was_chosen():
+    s, lib = default_settings(), load_library()
+    record = lib.records[RECORD]
+    assert record['window_s'] == s['recognition']['window_s']
+    assert record['normaliser'] == s['recognition']['normaliser']
+    assert set(record['offsets']) == set(lib.labels)
+    assert set(record['threshold']) == {'window', 'segment'}
+    assert record['lopo'] == s['recognition']['lopo']
+
+
+@pytest.fixture
+def ros_with_config():
+    context = rclpy.Context()
+    rclpy.init(args=['--ros-args', '--params-file', str(CONFIG)], context=context,
+               signal_handler_options=SignalHandlerOptions.NO)
+    yield context
+    rclpy.shutdown(context=context)
+
+
+def test_shipped_config_leaves_window_and_threshold_to_the_library(ros_with_config):
+    from fhmm_ros.nodes.recognizer import Recognizer
+    node = Recognizer(context=ros_with_config)
+    try:
+        record = load_library().records[RECORD]
+        assert node.window_s == pytest.approx(record['window_s'])
+        assert node.engine.threshold == pytest.approx(record['threshold']['window'])
+    finally:
+        node.destroy_node()
