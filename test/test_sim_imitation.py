@@ -18,8 +18,11 @@ def test_the_robot_imitates_recorded_human_takes(hdm05_root):
     out = proc.stdout
     assert 'human recognised 2/2; robot recognised as commanded 2/2' in out, out
     assert out.count(': imitated') == 2
-    # 100 Hz joint_states from the sim, every one received by the robot's recognizer
+    # 100 Hz joint_states from the sim: the demo saw an unbroken sequence, and the robot's
+    # recognizer received at least as many (its count also holds any sent before the demo's
+    # own subscription matched, so it may be higher)
     line = next(x for x in out.splitlines() if x.startswith('joint_states: '))
     published, seen, received = (int(w) for w in line.split() if w.isdigit())
-    assert published == seen == received > 500, line
+    assert published == seen > 500, line
+    assert received >= seen, line
     assert 'exit codes: human recognizer 0, generator 0, sim 0, robot recognizer 0' in out

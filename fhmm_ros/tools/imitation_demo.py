@@ -239,9 +239,12 @@ def count_drops(pipe):
     stamps = np.array([stamp_s(m) for m in pipe.robot_states])
     steps = np.round((stamps - stamps[0]) / 0.01).astype(int)
     published = int(steps.max()) + 1         # every 10 ms of sim time since the first
+    seen = len(set(steps))
     key = ('/robot/recognizer', 'messages_received')
-    pipe.wait(lambda: False, 1.0)            # the recognizer's last counts after the sim left
-    return published, len(set(steps)), int(pipe.diagnostic(*key) or 0)
+    # the recognizer reports its count every diagnostics period: wait (bounded) until it has
+    # reported every message the demo saw; a shortfall that persists is a drop
+    pipe.wait(lambda: int(pipe.diagnostic(*key) or 0) >= seen, 10.0)
+    return published, seen, int(pipe.diagnostic(*key) or 0)
 
 
 def run(hdm05, labels, performer='dg', free=False, speed=1.0, out=sys.stdout):
