@@ -112,7 +112,21 @@ class _Filters:
         return np.logaddexp(0.0, self.log_E)
 
 
-class SegmentScorer:
+class _Certified:
+    """The error bound of a scorer's oldest filter: exact log P lies in [value, value + gap]."""
+
+    @property
+    def gap(self):
+        """Return how far below the exact log P the last value may be (0 up to rounding)."""
+        return float(self._filters.gaps[0])
+
+    @property
+    def certified(self):
+        """Tell whether the last value is exact to rounding (gap <= eps)."""
+        return bool(self._filters.log_E[0] <= chains.LOG_EPS)
+
+
+class SegmentScorer(_Certified):
     """Running log-likelihood of everything since the last reset, from the start distribution."""
 
     def __init__(self, model, entry=None, exact=False):
@@ -139,18 +153,8 @@ class SegmentScorer:
         """Return log P of the current segment (0.0 before its first frame)."""
         return float(self._filters.log_p[0])
 
-    @property
-    def gap(self):
-        """Return how far below the exact log P the value may be (0 up to rounding: exact)."""
-        return float(self._filters.gaps[0])
 
-    @property
-    def certified(self):
-        """Tell whether the value is exact to rounding (gap <= eps)."""
-        return bool(self._filters.log_E[0] <= chains.LOG_EPS)
-
-
-class WindowScorer:
+class WindowScorer(_Certified):
     """Sliding-window log-likelihood with staggered restarts (cost independent of window)."""
 
     def __init__(self, model, window, n_filters=4, entry='uniform', exact=False):
@@ -177,16 +181,6 @@ class WindowScorer:
         while self._filters.frames[0] > self.window:
             self._filters.drop_oldest()
         return float(self._filters.log_p[0]), int(self._filters.frames[0])
-
-    @property
-    def gap(self):
-        """Return how far below the exact window log P the last value may be."""
-        return float(self._filters.gaps[0])
-
-    @property
-    def certified(self):
-        """Tell whether the last value is exact to rounding (gap <= eps)."""
-        return bool(self._filters.log_E[0] <= chains.LOG_EPS)
 
 
 def frame_log_densities(model, y):
