@@ -2,8 +2,10 @@
 The recognizer's stream logic without ROS: stamped joint vectors in, recognitions out.
 
 Samples arrive at any rate with their stamps; they are interpolated onto the library's
-frame grid (model rate, from the first sample of a segment), each grid frame goes through
-the core's BankScorer, and a Recognition reports every model's log-likelihood per frame.
+frame grid (model rate, from the first sample of a segment), turned into what the models
+observe (the library's FeatureMap: positions, maybe velocities, restarted with each segment),
+each grid frame goes through the core's BankScorer, and a Recognition reports every model's
+log-likelihood per frame.
 A stamp jump longer than gap_s (or end_segment()) closes a segment; a stamp that does not
 increase is refused, unless it lies more than gap_s back, or the stream was declared over
 (end_stream(), e.g. after a silence): then the source restarted and the stream starts over.
@@ -27,6 +29,7 @@ from dataclasses import dataclass
 import math
 
 from fhmm_ros.core.bank import BankScorer
+from fhmm_ros.core.features import FeatureMap
 import numpy as np
 
 UNKNOWN = 'unknown'
@@ -124,6 +127,8 @@ class StreamRecognizer:
         self.window = window if mode == 'window' else None
         self.boundaries = boundaries if mode == 'segment' else 'gap'
         models = [m.model for m in library]
+        # joint positions -> what the models observe (velocities restart with each segment)
+        self._features = getattr(library, 'features', FeatureMap()).online(self.rate)
         self._bank = BankScorer(models, window=self.window, n_filters=n_filters)
         self._labeller = None
         if self.boundaries == 'labels':
@@ -143,6 +148,7 @@ class StreamRecognizer:
     # -- segments ----------------------------------------------------------------------------
     def _open(self):
         self._bank.reset()
+        self._features.reset()
         self._t0 = None          # stamp of grid frame 0
         self._k = 0              # next grid frame index
         self._prev = None        # (stamp, y) of the previous sample
@@ -255,6 +261,7 @@ class StreamRecognizer:
                 t_prev, y_prev = self._prev
                 w = (t - t_prev) / (stamp - t_prev)
                 frame = y_prev + w * (y - y_prev)
+            frame = self._features.push(frame)
             if self._labeller is None:
                 self._log_p, self._n = self._bank.update(frame)
             else:

@@ -76,9 +76,11 @@ def generate(model, rate_hz, joint_names, lower, upper, cutoff_hz=None, order=4,
 
     provenance: the library model's provenance (its stored durations and end states); None
     falls back to the model's expected duration and no end constraint. Limits left None take
-    LIMITS; cutoff_hz low-passes the path first (None or 0: no filter).
+    LIMITS; cutoff_hz low-passes the path first (None or 0: no filter). A model observing
+    more than the positions (core.features: positions first, then velocities) gives its
+    first len(joint_names) output columns.
     """
-    X = path(model, method, provenance)
+    X = path(model, method, provenance)[:, :len(joint_names)]
     s = shape(X, rate_hz, lower, upper,
               max_velocity=float(max_velocity or LIMITS['max_velocity']),
               max_acceleration=float(max_acceleration or LIMITS['max_acceleration']),

@@ -66,7 +66,7 @@ def fold_library(data, held_out, cache, jobs=1, progress=False):
     missing = [m for m in lib if 'end_states' not in m.provenance]
     if missing:   # what the trainer stores with generation_stats (added here for the folds)
         stats = {m.label: generation_stats(
-            m.model, [mo.positions for name, mo in training[m.label]
+            m.model, [m.observations(mo.positions) for name, mo in training[m.label]
                       if name in m.provenance['takes']], m.rate_hz) for m in missing}
         lib = library.add_models(folder, [], provenance=stats)
     return lib
@@ -77,7 +77,8 @@ def old_default(model, rate, lower, upper, cutoff_hz=2.0, max_velocity=6.0):
     """Reproduce the generator before issue 15: greedy, low-pass, clamp, slew-rate limit."""
     from fhmm_ros.core.filtering import lowpass
     from fhmm_ros.core.generation import greedy_generate
-    X = np.clip(lowpass(greedy_generate(model), rate, cutoff_hz, 4), lower, upper)
+    X = greedy_generate(model)[:, :len(lower)]       # the positions (core.features)
+    X = np.clip(lowpass(X, rate, cutoff_hz, 4), lower, upper)
     step = max_velocity / rate
     for t in range(1, len(X)):
         X[t] = X[t - 1] + np.clip(X[t] - X[t - 1], -step, step)
@@ -103,7 +104,7 @@ def generated(m, variant, lower, upper, limits):
     if which == 'old':
         provenance = {k: v for k, v in provenance.items() if k not in NEW_KEYS}
     if not shaped:
-        return path(m.model, method, provenance)
+        return path(m.model, method, provenance)[:, :len(m.joint_names)]
     return generate(m.model, m.rate_hz, m.joint_names, lower, upper, method=method,
                     provenance=provenance, **limits).positions
 

@@ -27,6 +27,7 @@ import pathlib
 import re
 
 from fhmm_ros.core.engine import StreamRecognizer, UNKNOWN
+from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.library import load_library
 import numpy as np
 from scipy.optimize import minimize
@@ -51,34 +52,65 @@ class Settings:
     min_covar: float = 1e-3
     seed: int = 0
     topology: str = 'left-to-right'
+    velocity_span: int = 0         # frames (0: the models observe positions only)
+    velocity_weight: float = 0.1   # seconds
+
+    @property
+    def features(self):
+        """Return the FeatureMap the fold libraries observe."""
+        return FeatureMap(self.velocity_span, self.velocity_weight)
 
     @property
     def name(self):
-        """Return a short name, e.g. FHMM 2x15 floor 0.03."""
+        """Return a short name, e.g. FHMM 2x15 floor 0.03 (+ velocity 4 frames)."""
         shape = f'FHMM {self.chains}x{self.states}' if self.kind == 'fhmm' else \
             f'HMM-{self.states}'
-        return f'{shape} floor {self.min_covar:g}'
+        name = f'{shape} floor {self.min_covar:g}'
+        if self.velocity_span:
+            name += f' + velocity {self.velocity_span}x{self.velocity_weight:g}'
+        return name
+
+    def record(self):
+        """Return the settings as a dict (velocity keys only when velocities are observed)."""
+        out = asdict(self)
+        if not self.velocity_span:
+            del out['velocity_span'], out['velocity_weight']
+        return out
 
     def train_arguments(self):
         """Return the command-line arguments of `train` giving these settings."""
         args = ['--model', self.kind, '--states', str(self.states), '--iterations',
                 str(self.iterations), '--seed', str(self.seed), '--topology', self.topology,
                 '--min-covar', f'{self.min_covar:g}', '--short-takes', 'skip']
+        if self.velocity_span:
+            args += ['--velocity-span', str(self.velocity_span), '--velocity-weight',
+                     f'{self.velocity_weight:g}']
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
 
 
 def parse_settings(text):
-    """Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1' (iterations and seed from the caller)."""
-    match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE+-]+)', text.strip())
+    """
+    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally '+v4' or '+v4x0.1' (velocities).
+
+    Iterations and seed come from the caller; +vSPAN[xWEIGHT] adds the joint velocities over
+    SPAN frames, times WEIGHT seconds (default 0.1), to what the models observe.
+    """
+    match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)'
+                         r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?', text.strip())
     if not match:
-        raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03 or hmm:15@0.1')
-    kind, chains, states, floor = match.groups()
+        raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
+                         'hmm:20@0.03+v4')
+    kind, chains, states, floor, span, weight = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
-    return {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
-            'min_covar': float(floor)}
+    out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
+           'min_covar': float(floor)}
+    if span is not None:
+        out['velocity_span'] = int(span)
+        out['velocity_weight'] = float(weight) if weight is not None else 0.1
+    return out
 
 
 # -- data -------------------------------------------------------------------------------------
@@ -113,7 +145,7 @@ def select(takes, who):
 
 def fingerprint(settings, takes):
     """Hash of settings and training takes (names and frames): the cache key of a library."""
-    h = hashlib.sha256(json.dumps(asdict(settings), sort_keys=True).encode())
+    h = hashlib.sha256(json.dumps(settings.record(), sort_keys=True).encode())
     for label, name, _, X, _ in sorted(takes, key=lambda t: (t[0], t[1])):
         h.update(f'{label}/{name}/{X.shape}'.encode())
         h.update(np.ascontiguousarray(X, dtype=np.float64).tobytes())
@@ -131,7 +163,7 @@ def train_models(takes, settings, out, jobs=1):
         data, out, kind=settings.kind, chains=settings.chains, states=settings.states,
         topology=settings.topology, iterations=settings.iterations, tol=None,
         seed=settings.seed, jobs=jobs, short_takes='skip', min_covar=settings.min_covar,
-        progress=False, data_name='HDM05 (LOPO fold)',
+        features=settings.features, progress=False, data_name='HDM05 (LOPO fold)',
         description=f'LOPO fold library: {settings.name}, performers '
         f'{", ".join(performers(takes))}')
 
@@ -148,7 +180,8 @@ def fold_library(takes, settings, cache, jobs=1):
 def take_scores(lib, takes):
     """Return (n_takes, n_models) log-likelihood per frame of every take under every model."""
     with np.errstate(all='ignore'):
-        return np.array([[m.model.score(t[3]) / len(t[3]) for m in lib] for t in takes])
+        observed = [lib.observations(t[3]) for t in takes]
+        return np.array([[m.model.score(Y) / len(Y) for m in lib] for Y in observed])
 
 
 def fit_offsets(scores, truth, kind):
@@ -447,7 +480,7 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
     say = progress or (lambda text: None)
     who = performers(takes)
     report = {'performers': who, 'seed': seed, 'folds': {}, 'windows': list(windows),
-              'candidates': [asdict(c) for c in candidates], 'normalisers': list(normalisers),
+              'candidates': [c.record() for c in candidates], 'normalisers': list(normalisers),
               'unknown_quantile': UNKNOWN_QUANTILE, 'from_s': FROM_S,
               'publish_rate_hz': PUBLISH_RATE_HZ}
     inner_rank = {}
@@ -473,7 +506,7 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
                     result['threshold'] = calib['threshold']
                     result['lag_s'] = calib['lag_s']
                     result['offsets'] = dict(zip(lib.labels, map(float, calib['offsets'])))
-                    result['settings'] = asdict(settings)
+                    result['settings'] = settings.record()
                     result['normaliser'], result['window_s'] = norm, window_s
                     fold['results'][key] = result
                     rank = inner_rank.setdefault(key, [0.0, 0.0])

@@ -9,6 +9,7 @@ import math
 import pathlib
 
 from fhmm_ros.core import FactorialHMM
+from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.library.errors import LibraryError
 import numpy as np
 
@@ -24,6 +25,11 @@ class MotionModel:
     provenance: dict = field(default_factory=dict)
     licence: str = 'unspecified'
     file: str = None                   # the .npz it was loaded from, if any
+    features: FeatureMap = FeatureMap()   # what the model observes (default: the positions)
+
+    def observations(self, X):
+        """Return what the model observes of (T, J) positions in joint_names order."""
+        return self.features.transform(X, self.rate_hz)
 
     @property
     def kind(self):
@@ -67,6 +73,11 @@ class Library:
                 raise LibraryError(m.file or path or '<library>', 'rate_hz',
                                    f'model {m.label!r} is at {m.rate_hz} Hz, '
                                    f'{first.label!r} at {first.rate_hz} Hz')
+            if m.features != first.features:
+                raise LibraryError(m.file or path or '<library>', 'features',
+                                   f'model {m.label!r} observes {m.features.describe()}, '
+                                   f'{first.label!r} {first.features.describe()}; all models '
+                                   'must observe the same features')
         self.models = models
         self.path = None if path is None else pathlib.Path(path)
         self.attribution = attribution
@@ -86,6 +97,15 @@ class Library:
     def rate_hz(self):
         """Return the frame rate the models were trained at."""
         return float(self.models[0].rate_hz)
+
+    @property
+    def features(self):
+        """Return the FeatureMap every model observes its joint positions through."""
+        return self.models[0].features
+
+    def observations(self, X):
+        """Return what the models observe of (T, J) positions in the library's joint order."""
+        return self.features.transform(X, self.rate_hz)
 
     def __len__(self):
         """Return the number of models."""
@@ -117,8 +137,8 @@ class Library:
 
     def log_likelihoods(self, X):
         """Return {label: log P(X | model) / frames} for X (T, D) in the library's joint order."""
-        X = np.asarray(X, dtype=float)
-        return {m.label: float(m.model.score(X)) / len(X) for m in self.models}
+        Y = self.observations(X)
+        return {m.label: float(m.model.score(Y)) / len(Y) for m in self.models}
 
     def classify(self, X):
         """Return (winning label, {label: log-likelihood per frame})."""

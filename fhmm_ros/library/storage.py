@@ -19,6 +19,7 @@ import tempfile
 import zipfile
 
 from fhmm_ros.core import FactorialHMM, GaussianHMM
+from fhmm_ros.core.features import FeatureMap, RECORD as FEATURES
 from fhmm_ros.library.errors import LibraryError
 from fhmm_ros.library.models import Library, MotionModel
 from fhmm_ros.library.validation import check_label, check_model, require, TYPES
@@ -73,11 +74,11 @@ def model_arrays(model):
     return {k: np.ascontiguousarray(np.asarray(v, dtype=np.float64)) for k, v in arrays.items()}
 
 
-def _expected_shapes(kind, chains, states, n_joints):
+def _expected_shapes(kind, chains, states, n_features):
     if kind == 'fhmm':
-        M, N, D = chains, states, n_joints
+        M, N, D = chains, states, n_features
         return {'startprob': (M, N), 'transmat': (M, N, N), 'means': (M, N, D), 'covars': (D,)}
-    N, D = states, n_joints
+    N, D = states, n_features
     return {'startprob': (N,), 'transmat': (N, N), 'means': (N, D), 'covars': (N, D)}
 
 
@@ -225,15 +226,21 @@ def _load_entry(folder, index_path, i, entry):
         raise LibraryError(index_path, f'{where}.provenance', 'expected a mapping')
     licence = require(entry, 'licence', str, index_path, where)
     digest = require(entry, 'sha256', str, index_path, where)
+    try:
+        features = FeatureMap.from_record(entry.get(FEATURES))
+    except ValueError as exc:
+        raise LibraryError(index_path, f'{where}.{FEATURES}', str(exc)) from None
     path = _model_path(folder, entry.get('file'), index_path, f'{where}.file')
     if sha256_of(path) != digest.lower():
         raise LibraryError(path, 'sha256', 'file content does not match the index (corrupt or '
                            'modified; rebuild the library or update its index)')
-    arrays = _read_npz(path, _expected_shapes(kind, chains, states, len(names)))
+    arrays = _read_npz(path, _expected_shapes(kind, chains, states,
+                                              features.n_features(len(names))))
     model = build_model(kind, chains, states, topology, arrays)
     check_model(model, path)
     return MotionModel(label=label, model=model, joint_names=tuple(names), rate_hz=rate,
-                       provenance=provenance, licence=licence, file=str(path))
+                       provenance=provenance, licence=licence, file=str(path),
+                       features=features)
 
 
 def load_library(path=None):
@@ -258,10 +265,14 @@ def load_library(path=None):
 
 def _entry(m, file_name, digest):
     provenance = {k: _plain(v) for k, v in (m.provenance or {}).items()}
-    return {'label': m.label, 'file': file_name, 'sha256': digest, 'type': m.kind,
-            'chains': m.chains, 'states': m.states, 'topology': m.topology,
-            'rate_hz': float(m.rate_hz), 'licence': m.licence,
-            'joint_names': list(m.joint_names), 'provenance': provenance}
+    entry = {'label': m.label, 'file': file_name, 'sha256': digest, 'type': m.kind,
+             'chains': m.chains, 'states': m.states, 'topology': m.topology,
+             'rate_hz': float(m.rate_hz), 'licence': m.licence,
+             'joint_names': list(m.joint_names)}
+    if m.features.to_record() is not None:      # positions only: the index as before
+        entry[FEATURES] = m.features.to_record()
+    entry['provenance'] = provenance
+    return entry
 
 
 def _plain(value):

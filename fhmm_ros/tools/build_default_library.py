@@ -50,6 +50,9 @@ def description(s):
              s['model'] == 'fhmm' else f'{s["states"]} {s["topology"]} states')
     takes = 'all takes' if s['exemplars'] == 'all' else f'{s["exemplars"]} takes'
     floor = '' if s.get('min_covar') is None else f', variance floor {s["min_covar"]:g} rad^2'
+    if s.get('velocity_span'):
+        floor += (f', observing joint positions and velocities (over {s["velocity_span"]} '
+                  f'frames, x {s.get("velocity_weight", 0.1):g} s)')
     return (f'Default fhmm_ros library: one {s["model"].upper()} ({shape}) per HDM05 class, '
             f'{takes} of actors bd, bk, dg at {s["rate_hz"]:g} Hz, {s["iterations"]} EM '
             f'iterations{floor}, seed {s["seed"]}. Regenerate with python -m '
@@ -64,7 +67,9 @@ def calibrate(out, data, s, cache, jobs):
              for label, items in sorted(data.items()) for name, m in items]
     settings = lopo.Settings(kind=s['model'], chains=s['chains'] if s['model'] == 'fhmm' else 1,
                              states=s['states'], iterations=s['iterations'],
-                             min_covar=s['min_covar'], seed=s['seed'], topology=s['topology'])
+                             min_covar=s['min_covar'], seed=s['seed'], topology=s['topology'],
+                             velocity_span=int(s.get('velocity_span', 0)),
+                             velocity_weight=float(s.get('velocity_weight', 0.1)))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], rec['window_s'],
                                cache=cache or scratch, jobs=jobs, seed=s['seed'],

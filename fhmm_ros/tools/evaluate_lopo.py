@@ -30,7 +30,8 @@ def parser():
                                 epilog='\n'.join(__doc__.strip().splitlines()[1:]))
     p.add_argument('data', help='dataset folder (class folders of HDM05 takes)')
     p.add_argument('--settings', nargs='+', default=['fhmm:2x15@0.03', 'hmm:15@0.03'],
-                   help='candidate settings, e.g. fhmm:2x15@0.03 hmm:15@0.1')
+                   help='candidate settings, e.g. fhmm:2x15@0.03 hmm:15@0.1 hmm:20@0.03+v4 '
+                   '(+vSPAN[xWEIGHT]: also observe joint velocities over SPAN frames)')
     p.add_argument('--iterations', type=int, default=100, help='EM iterations (default 100)')
     p.add_argument('--seed', type=int, default=0, help='training and stream-order seed')
     p.add_argument('--normalisers', nargs='+', default=['none'], choices=lopo.NORMALISERS,
@@ -73,7 +74,7 @@ def main(argv=None):
                        for f in args.merge]
             report = lopo.merge([_float_keys(r) for r in earlier] + [report])
             candidates += [lopo.Settings(**c) for c in report['candidates']
-                           if c not in [lopo.asdict(x) for x in candidates]]
+                           if c not in [x.record() for x in candidates]]
     except (ValueError, OSError) as exc:
         print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
         return 1
@@ -104,7 +105,7 @@ def calibrate(args, takes, candidates, report, say):
     key = report['choice']
     chosen = next(r for f in report['folds'].values() for k, r in f['results'].items()
                   if k == key)
-    settings = next(c for c in candidates if lopo.asdict(c) == chosen['settings'])
+    settings = next(c for c in candidates if c.record() == chosen['settings'])
     say(f'calibrating {args.calibrate} with {key}')
     s = report['summaries']
     figures = {'choice': key, 'figures': {k: v for k, v in s[key].items() if k != 'per_class'},

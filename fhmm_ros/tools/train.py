@@ -18,6 +18,7 @@ import argparse
 import pathlib
 import sys
 
+from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.tools import adapt
 from fhmm_ros.tools._args import add_runner_arguments, exemplars_arg, positive_int, runner_of
 from fhmm_ros.training import build, data as training_data
@@ -63,6 +64,11 @@ def parser():
     p.add_argument('--min-covar', type=float, default=None, metavar='VAR',
                    help="variance floor of every joint in rad^2 (default: the core's 1e-3); "
                    'see docs/hybrid.md for its effect on unseen performers')
+    p.add_argument('--velocity-span', type=int, default=0, metavar='FRAMES',
+                   help='also observe each joint velocity, a causal difference over FRAMES '
+                   'frames (default 0: positions only; the default library uses 4)')
+    p.add_argument('--velocity-weight', type=float, default=0.1, metavar='SECONDS',
+                   help='velocity (rad/s) x SECONDS is what the models see (default 0.1)')
     add_runner_arguments(p)
     g = p.add_argument_group('model selection and hybrid libraries (fhmm_ros.training)')
     g.add_argument('--select', choices=('bic', 'heldout'),
@@ -106,7 +112,8 @@ def _train(args, runner):
               'jobs': runner, 'exemplars': args.exemplars, 'data_name': data_name,
               'licence': args.licence or licence or 'unspecified', 'attribution': attribution,
               'progress': not args.quiet, 'short_takes': args.short_takes,
-              'min_covar': args.min_covar}
+              'min_covar': args.min_covar,
+              'features': FeatureMap(args.velocity_span, args.velocity_weight)}
     candidates = parse_specs(args.candidates, args.topology) if args.candidates else None
     if args.hybrid:
         return build.hybrid_library(

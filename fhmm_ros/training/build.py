@@ -11,9 +11,11 @@ import importlib.resources
 import pathlib
 
 from fhmm_ros.core.durations import generation_stats
+from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.training import hybrid
-from fhmm_ros.training.data import group_function, prepare, sequences_of, TrainingError
+from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
+                                    TrainingError)
 from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse_specs,
                                    with_floor)
 from fhmm_ros.training.jobs import runner_of, Task
@@ -50,14 +52,14 @@ def final_likelihood(provenance, model, sequences):
     return provenance
 
 
-def with_model_facts(provenance, model, items, rate):
+def with_model_facts(provenance, model, items, rate, features=None):
     """
     Add what the saved model says of its training takes [(name, Motion)].
 
     That is the final log-likelihood and the durations and end states that timed generation
-    needs.
+    needs (features: what the model observes, default the positions).
     """
-    sequences = [np.asarray(m.positions, dtype=float) for _, m in items]
+    sequences = [np.asarray(X, dtype=float) for X in observations(items, features)]
     final_likelihood(provenance, model, sequences)
     provenance.update(generation_stats(model, sequences, rate))
     return provenance
@@ -79,21 +81,30 @@ def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=
         topology=s['topology'], iterations=s['iterations'], tol=s['tol'], seed=s['seed'],
         jobs=jobs, exemplars=s['exemplars'], data_name=s['data_name'], licence=s['licence'],
         attribution=attribution, progress=progress, description=description,
-        short_takes=s['short_takes'], min_covar=s.get('min_covar'))
+        short_takes=s['short_takes'], min_covar=s.get('min_covar'),
+        features=features_of(s))
+
+
+def features_of(settings):
+    """Return the FeatureMap a settings dict asks for (no velocity keys: positions only)."""
+    return FeatureMap(int(settings.get('velocity_span', 0)),
+                      float(settings.get('velocity_weight', 0.1)))
 
 
 def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to-right',
                   iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
                   licence='unspecified', attribution=None, progress=True, description=None,
-                  short_takes='error', min_covar=None):
+                  short_takes='error', min_covar=None, features=None):
     """
     Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
 
     Returns the saved Library. Every model is seeded with `seed` (its task identity is the
     label alone, so the seed is the base seed); takes are chosen per label by
     choose_exemplars(seed) and listed in each model's provenance (with any skipped ones).
-    min_covar: the variance floor (None: the core's default, not recorded).
+    min_covar: the variance floor (None: the core's default, not recorded); features: the
+    FeatureMap the models observe (None: the positions).
     """
+    features = features or FeatureMap()
     chains = 1 if kind == 'hmm' else int(chains)
     spec = {'family': kind, 'n_states': int(states), 'topology': topology}
     if kind == 'fhmm':
@@ -106,7 +117,7 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
                                        'iterations': int(iterations), 'tol': tol,
                                        'seed': int(seed)},
                   steps=int(iterations), size=sum(len(X) for X in seqs))
-             for label, seqs in sequences_of(chosen).items()]
+             for label, seqs in sequences_of(chosen, features).items()]
     results = runner_of(jobs, progress=progress).run(tasks, 'train')
     models = []
     for label, items in chosen.items():
@@ -118,17 +129,17 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
         if min_covar is not None:
             provenance['min_covar'] = float(min_covar)
         model = model_of(spec, result['arrays'])
-        with_model_facts(provenance, model, items, rate)
+        with_model_facts(provenance, model, items, rate, features)
         models.append(MotionModel(label=label, model=model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
-                                  provenance=provenance, licence=licence))
+                                  provenance=provenance, licence=licence, features=features))
     return save_library(out, models, attribution=attribution, description=description)
 
 
 def select_library(data, out, candidates, criterion='bic', iterations=100, tol=None, seed=0,
                    jobs=1, restarts=1, folds=3, exemplars='all', data_name=None,
                    licence='unspecified', attribution=None, progress=True, short_takes='error',
-                   min_covar=None):
+                   min_covar=None, features=None):
     """
     Train each label's model of the shape chosen among candidates by BIC or held-out likelihood.
 
@@ -136,12 +147,13 @@ def select_library(data, out, candidates, criterion='bic', iterations=100, tol=N
     log-likelihood per frame) goes into each model's provenance under 'selection'.
     """
     candidates = with_floor(candidates, min_covar)
+    features = features or FeatureMap()
     runner = runner_of(jobs, progress=progress)
     topology = candidates[0]['topology']
     most = max(int(c['n_states']) for c in candidates)
     chosen, skipped, rate = prepare(data, 'model', most, topology, short_takes, exemplars, seed)
-    selected = select_orders(sequences_of(chosen), candidates, criterion, iterations, tol,
-                             seed, restarts, folds, runner, progress)
+    selected = select_orders(sequences_of(chosen, features), candidates, criterion, iterations,
+                             tol, seed, restarts, folds, runner, progress)
     models = []
     for label, items in chosen.items():
         sel = selected[label]
@@ -150,10 +162,10 @@ def select_library(data, out, candidates, criterion='bic', iterations=100, tol=N
         provenance['selection'] = sel.record
         if min_covar is not None:
             provenance['min_covar'] = float(min_covar)
-        with_model_facts(provenance, sel.model, items, rate)
+        with_model_facts(provenance, sel.model, items, rate, features)
         models.append(MotionModel(label=label, model=sel.model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
-                                  provenance=provenance, licence=licence))
+                                  provenance=provenance, licence=licence, features=features))
     return save_library(out, models, attribution=attribution)
 
 
@@ -161,7 +173,7 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
                    iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
                    licence='unspecified', attribution=None, progress=True, short_takes='error',
                    select=None, candidates=None, restarts=1, select_folds=3, folds=3,
-                   group_by=None, distance_samples=10, min_covar=None):
+                   group_by=None, distance_samples=10, min_covar=None, features=None):
     """
     Train an HMM and an FHMM per label and keep the FHMM only where neighbours are close.
 
@@ -172,6 +184,7 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
     is chosen per label among its candidates first (recorded under 'selection').
     """
     runner = runner_of(jobs, progress=progress)
+    features = features or FeatureMap()
     hmm_c, fhmm_c = with_floor([
         {'family': 'hmm', 'n_states': int(hmm_states or states), 'topology': topology},
         {'family': 'fhmm', 'n_chains': int(chains), 'n_states': int(states),
@@ -188,13 +201,13 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
         for family in ('hmm', 'fhmm'):
             family_candidates = [c for c in candidates if c['family'] == family] or \
                 parse_specs(DEFAULT_CANDIDATES[family], topology, min_covar)
-            picked = select_orders(sequences_of(chosen), family_candidates, select,
+            picked = select_orders(sequences_of(chosen, features), family_candidates, select,
                                    iterations, tol, seed, restarts, select_folds, runner,
                                    progress)
             specs[family] = {label: sel.candidate for label, sel in picked.items()}
             for label, sel in picked.items():
                 selections[label][family] = sel.record
-    items = {label: [(name, np.asarray(m.positions)) for name, m in takes]
+    items = {label: list(zip([name for name, _ in takes], observations(takes, features)))
              for label, takes in chosen.items()}
     h = hybrid.train_hybrid(items, specs['hmm'], specs['fhmm'], iterations, tol, seed, runner,
                             folds, group_function(group_by), distance_samples, progress)
@@ -211,9 +224,10 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
             if min_covar is not None:
                 provenance['min_covar'] = float(min_covar)
             model = h.fhmms[label] if family == 'fhmm' else h.hmms[label]
-            with_model_facts(provenance, model, takes, rate)
+            with_model_facts(provenance, model, takes, rate, features)
             into.append(MotionModel(label=label, model=model, joint_names=names,
-                                    rate_hz=rate, provenance=provenance, licence=licence))
+                                    rate_hz=rate, provenance=provenance, licence=licence,
+                                    features=features))
     save_library(pathlib.Path(out) / hybrid.SPACE, space, attribution=attribution,
                  description='HMMs measuring the distance space of the hybrid '
                  'library one folder up (not a recognition library)')

@@ -174,9 +174,16 @@ def prepare(data, kind, states, topology, short_takes='error', exemplars='all', 
     return chosen, skipped, float(rates.pop())
 
 
-def sequences_of(chosen):
-    """Return {label: [(T, D) arrays]} of chosen {label: [(take name, Motion)]}."""
-    return {label: [np.asarray(m.positions) for _, m in items] for label, items in chosen.items()}
+def observations(items, features=None):
+    """Return the (T, F) arrays the models observe of takes [(take name, Motion)]."""
+    if features is None:
+        return [np.asarray(m.positions) for _, m in items]
+    return [features.transform(m.positions, m.rate) for _, m in items]
+
+
+def sequences_of(chosen, features=None):
+    """Return {label: [(T, F) arrays]} of chosen {label: [(take name, Motion)]}."""
+    return {label: observations(items, features) for label, items in chosen.items()}
 
 
 def group_function(pattern):

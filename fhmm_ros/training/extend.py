@@ -189,7 +189,7 @@ def add_to_library(path, items, label, iterations=100, tol=None, seed=0, distanc
         columns = lib.columns(usable[0][1].joint_names)
     except KeyError as exc:
         raise TrainingError(f'{label}: {exc.args[0]}') from None
-    sequences = [np.asarray(m.positions)[:, columns] for _, m in usable]
+    sequences = [lib.observations(np.asarray(m.positions)[:, columns]) for _, m in usable]
     add = add_class(lib, label, sequences, iterations, tol, seed, distance_samples)
     provenance = provenance_of(usable, list(add.model.monitor_.history), iterations, tol,
                                seed, 'all', data_name, skipped, trainer='fhmm_ros.tools.adapt')
@@ -206,9 +206,11 @@ def add_to_library(path, items, label, iterations=100, tol=None, seed=0, distanc
         space = lib.path / lib.records['hybrid'].get('space', SPACE)
         add_models(space, [MotionModel(label=label, model=add.space_model,
                                        joint_names=lib.joint_names, rate_hz=lib.rate_hz,
-                                       provenance=space_provenance, licence=licence)])
+                                       provenance=space_provenance, licence=licence,
+                                       features=lib.features)])
     new = MotionModel(label=label, model=add.model, joint_names=lib.joint_names,
-                      rate_hz=lib.rate_hz, provenance=provenance, licence=licence)
+                      rate_hz=lib.rate_hz, provenance=provenance, licence=licence,
+                      features=lib.features)
     out = add_models(lib.path, [new], records=add.records,
                      provenance={x: {'hybrid': p} for x, p in add.neighbours.items()})
     return out, add
