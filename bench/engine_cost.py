@@ -1,8 +1,9 @@
 """
 Per-frame cost of the recognizer's engine (fhmm_ros.core.engine), now against a baseline.
 
-The baseline is the engine as committed at --baseline REF (git show), loaded in this same
-process, on the same library and stream: window mode (a result every frame, as
+The baseline is the engine and the default library as committed at --baseline REF (git show,
+git archive), loaded in this same process, on the same kind of stream (a random walk in the
+joint space): window mode (a result every frame, as
 publish_rate_hz:=0), segment mode with gap boundaries and, for this engine only, segment mode
 with label boundaries (window labeller + segment scorer). --models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Prints µs per frame and the ratio.
@@ -56,6 +57,17 @@ def per_frame(make, X, rate, window):
     return (time.perf_counter() - t0) / len(X)
 
 
+def baseline_library(ref):
+    """Load the default library as committed at git ref `ref` (extracted to a temp folder)."""
+    root = pathlib.Path(__file__).resolve().parents[1]
+    where = 'fhmm_ros/models/default'
+    out = pathlib.Path(tempfile.mkdtemp())
+    archive = subprocess.run(['git', 'archive', ref, where], cwd=root, capture_output=True,
+                             check=True).stdout
+    subprocess.run(['tar', '-x', '-C', str(out)], input=archive, check=True)
+    return load_library(out / where)
+
+
 def main(argv=None):
     """Print the table; return 0."""
     p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
@@ -66,12 +78,13 @@ def main(argv=None):
     old = baseline_engine(args.baseline)
     print(f'engine per-frame cost, {args.frames} frames; baseline engine at {args.baseline} '
           'timed in this run (the machine may be loaded: compare ratios)')
-    base_lib = load_library()
+    base_lib = baseline_library(args.baseline)
     X0 = stream(base_lib, args.frames)
     base_us = per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
                         X0, base_lib.rate_hz, True) * 1e6
     print(f'{"library":<40} {"mode":<24} {"µs/frame":>9} {"vs baseline window":>19}')
-    print(f'{"default (baseline engine)":<40} {"window 2 s":<24} {base_us:9.1f} {1.0:18.2f}x')
+    print(f'{"default at baseline (baseline engine)":<40} {"window 2 s":<24} {base_us:9.1f} '
+          f'{1.0:18.2f}x')
     for folder in [None] + list(args.models):
         lib = load_library(folder)
         X = stream(lib, args.frames)
@@ -87,10 +100,10 @@ def main(argv=None):
                            window) * 1e6
             print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x')
         if folder is None:
-            seg = per_frame(lambda: old.StreamRecognizer(lib, mode='segment'), X, lib.rate_hz,
-                            False) * 1e6
-            print(f'{"default (baseline engine)":<40} {"segment, gap":<24} {seg:9.1f} '
-                  f'{seg / base_us:18.2f}x')
+            seg = per_frame(lambda: old.StreamRecognizer(base_lib, mode='segment'), X0,
+                            base_lib.rate_hz, False) * 1e6
+            print(f'{"default at baseline (baseline engine)":<40} {"segment, gap":<24} '
+                  f'{seg:9.1f} {seg / base_us:18.2f}x')
     return 0
 
 

@@ -46,7 +46,8 @@ def default_library(n_frames):
     lower, upper = limits_for(load_robot(), lib.joint_names)
     X = np.concatenate([generate(m.model, lib.rate_hz, lib.joint_names, lower, upper).positions
                         for m in lib])
-    return [m.model for m in lib], np.resize(X, (n_frames, X.shape[1]))
+    X = lib.observations(np.resize(X, (n_frames, X.shape[1])))   # what the models observe
+    return [m.model for m in lib], X
 
 
 def per_frame(fn, frames):

@@ -2,6 +2,7 @@
 import pathlib
 
 from fhmm_ros.core.engine import RECORD
+from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.library import load_library
 from fhmm_ros.training.build import default_settings
 import pytest
@@ -19,6 +20,7 @@ def test_default_library_has_the_settings_of_its_settings_file():
         assert m.provenance['max_iterations'] == s['iterations']
         assert 'durations' in m.provenance and 'end_states' in m.provenance
     assert lib.rate_hz == s['rate_hz']
+    assert lib.features == FeatureMap(s.get('velocity_span', 0), s.get('velocity_weight', 0.1))
 
 
 def test_default_library_carries_the_calibration_and_how_it_was_chosen():
