@@ -23,7 +23,7 @@ def _emission_terms(model):
     return precision, means * precision, const
 
 
-class _GroupLogTransitions(logspace.LogTransitions):
+class GroupLogTransitions(logspace.LogTransitions):
     """One chain's transitions in G models: the union of their non-zeros, log weights per model."""
 
     def __init__(self, As):
@@ -73,7 +73,7 @@ class _Group:
         self.full = self.masks.all(axis=(0, 2))                            # (rows,)
         self.penalty = np.where(self.masks[:, self.start_row], 0.0, -np.inf)[:, None, :]
         if self.exact:
-            self.log_trans = [_GroupLogTransitions(A) for A in self.transmats]
+            self.log_trans = [GroupLogTransitions(A) for A in self.transmats]
             with np.errstate(divide='ignore'):
                 self.log_entry = np.log(self.entry)
         self.clear()
@@ -217,6 +217,15 @@ class BankScorer:
         for idx, g in self._groups:
             out[idx] = g.log_p[:, 0]
         return out, int(self._frames[0])
+
+    def log_densities(self, y):
+        """Return one frame's log-densities per model: a list of (K_m,) arrays, bank order."""
+        y = np.asarray(y, dtype=float)
+        out = [None] * len(self.models)
+        for idx, g in self._groups:
+            for i, row in zip(idx, g.log_densities(y)):
+                out[i] = row
+        return out
 
     @property
     def gaps(self):

@@ -18,21 +18,31 @@ sliding window (window_s) also runs, and when its label changes to another one t
 for hold_s, the segment is cut lag_s before the change (a window label changes some time
 after the motion does: lag_s comes from the library's calibration, else half a window).
 To cut in the past, the segment scorer runs behind the stream by a bounded delay (hold + lag
-frames); results come that much later. Everything here
-is O(1) per sample: the models' filters are incremental, the resampler keeps one previous
-sample and the delay line is bounded.
+frames); results come that much later.
+
+Mode 'continuous': one switching model over the library (core/continuous.py), a label that
+changes rarely with each model's own state chain beneath it, filtered from the start of the
+stream: current() is argmax P(label | everything so far), and push() returns a segment each
+time that label changes (cut where it changed). Its free parameters (switch hazard, emission
+scale, entry distribution) come from the library's calibration record, chosen on LOPO inner
+folds (fhmm_ros.experiments.lopo). Everything here is O(1) per sample: the models' filters
+are incremental, the resampler keeps one previous sample and the delay line is bounded.
 """
 import collections
 from dataclasses import dataclass
 import math
 
 from fhmm_ros.core.bank import BankScorer
+from fhmm_ros.core.continuous import ContinuousScorer
 import numpy as np
 
 UNKNOWN = 'unknown'
-MODES = ('window', 'segment')
+MODES = ('window', 'segment', 'continuous')
 BOUNDARIES = ('gap', 'labels')
 RECORD = 'recognition'   # the library index record holding the calibration
+# Continuous mode without a calibration record: a switch every ~30 s of 30 Hz frames, an
+# emission scale of 0.03 (30 correlated frames weigh like one) and entry at the start states.
+CONTINUOUS_DEFAULTS = {'switch': 1e-3, 'scale': 0.03, 'entry': 'start'}
 
 
 class Rejected(ValueError):
@@ -55,12 +65,19 @@ class Recognition:
     stamp: float                   # seconds, of the last sample used
     scores: np.ndarray = None      # (n_models,) calibrated: log P / frames + offsets
     start: float = None            # seconds, of the first frame scored
+    by_posterior: bool = False     # the label is argmax posterior (continuous), not of scores
 
     @property
     def best(self):
-        """Return the highest-scoring label, whatever the threshold."""
+        """Return the winning label, whatever the threshold."""
         values = self.log_likelihoods if self.scores is None else self.scores
-        return self.labels[int(np.argmax(values))]
+        return self.labels[int(np.argmax(self.posterior if self.by_posterior else values))]
+
+    @property
+    def best_score(self):
+        """Return the calibrated score of the winning label (what the threshold is applied to)."""
+        values = self.log_likelihoods if self.scores is None else self.scores
+        return float(values[self.labels.index(self.best)])
 
 
 def calibration(library):
@@ -76,6 +93,12 @@ def calibration(library):
     thresholds = {k: float(v) for k, v in (record.get('threshold') or {}).items()
                   if k in MODES}
     return offsets, thresholds
+
+
+def continuous_settings(library):
+    """Return the continuous mode's {'switch', 'scale', 'entry'}: the record's, else defaults."""
+    record = dict(getattr(library, 'records', {}).get(RECORD) or {})
+    return {**CONTINUOUS_DEFAULTS, **dict(record.get('continuous') or {})}
 
 
 def decide(labels, log_p, frames, threshold, stamp, offsets=None, start=None):
@@ -95,14 +118,22 @@ class StreamRecognizer:
     Recognise motions in a stream of stamped joint vectors (library joint order).
 
     mode 'window': the last window_s seconds, chains entered in any state; 'segment':
-    everything since the segment opened, from the models' start states. push() returns the
-    Recognition of a segment it closed (segment mode), else None; current() gives the
+    everything since the segment opened, from the models' start states; 'continuous': the
+    switching model's filter since the stream (re)started. push() returns the Recognition of
+    a segment it closed (segment and continuous modes), else None; current() gives the
     running Recognition, or None until min_duration_s has been scored.
+
+    Continuous mode: current().posterior is P(label_t | everything since the restart) and
+    the label its argmax ("unknown" if that label's score is below the threshold);
+    log_likelihoods holds, per model, the mean over the last window_s of its predictive
+    log-density per frame, (1 / scale) log E[b(y_t)^scale | label_t = model, the past], and
+    scores those plus the offsets. A closed segment holds the same means over its frames and
+    its mean posterior. switch, scale, entry: None takes the library's (continuous_settings).
     """
 
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
                  min_duration_s=0.5, threshold=None, offsets=None, boundaries='gap',
-                 hold_s=0.3, lag_s=None):
+                 hold_s=0.3, lag_s=None, switch=None, scale=None, entry=None):
         if mode not in MODES:
             raise ValueError(f'mode must be one of {MODES}, got {mode!r}')
         if boundaries not in BOUNDARIES:
@@ -126,6 +157,18 @@ class StreamRecognizer:
         models = [m.model for m in library]
         self._bank = BankScorer(models, window=self.window, n_filters=n_filters)
         self._labeller = None
+        self._continuous = None
+        if mode == 'continuous':
+            given = {'switch': switch, 'scale': scale, 'entry': entry}
+            self.continuous = {k: (v if given[k] is None else given[k])
+                               for k, v in continuous_settings(library).items()}
+            self.scale = float(self.continuous['scale'])
+            if not self.scale > 0:
+                raise ValueError(f'scale must be positive, got {self.scale!r}')
+            self._continuous = ContinuousScorer(models, self.continuous['switch'],
+                                                self.continuous['entry'],
+                                                self.scale * self.offsets)
+            self.window = window
         if self.boundaries == 'labels':
             self._labeller = BankScorer(models, window=window, n_filters=n_filters)
             self.hold = max(1, int(round(hold_s * self.rate)))
@@ -149,6 +192,12 @@ class StreamRecognizer:
         self._log_p = None
         self._n = 0              # frames in the current window / segment
         self._first = 0          # grid index of the segment's first frame
+        if self._continuous is not None:
+            self._continuous.reset()
+            self._recent = np.zeros((self.window, len(self.labels)))   # ring of predictives
+            self._segment_sums = None     # (sum of predictives, sum of posteriors) of a segment
+            self._label = None            # the current continuous label (index)
+            self._cut = None              # a segment closed by a label change, for push()
         if self._labeller is not None:
             self._labeller.reset()
             self._pending = collections.deque()   # grid frames not yet in the segment bank
@@ -167,7 +216,10 @@ class StreamRecognizer:
         if self._labeller is not None:
             while self._pending:
                 self._feed()
-        result = self._result() if self._n >= self.min_frames else None
+        if self._continuous is not None:
+            result = self._segment_result(self._k)
+        else:
+            result = self._result() if self._n >= self.min_frames else None
         self._open()
         return result
 
@@ -186,6 +238,8 @@ class StreamRecognizer:
         return self._t0 + k / self.rate
 
     def _result(self):
+        if self._continuous is not None:
+            return self._continuous_result()
         if self._labeller is not None:
             stamp, start = self._stamp_of(self._fed - 1), self._stamp_of(self._first)
         else:
@@ -196,6 +250,8 @@ class StreamRecognizer:
 
     def current(self):
         """Return the running Recognition (window or open segment), or None if too short."""
+        if self._continuous is not None:
+            return self._result() if self._k >= self.min_frames else None
         if self._log_p is None or self._n < self.min_frames:
             return None
         return self._result()
@@ -203,6 +259,8 @@ class StreamRecognizer:
     @property
     def frames(self):
         """Return the frames in the current window or segment (scored so far)."""
+        if self._continuous is not None:
+            return self._k - self._first
         return self._n
 
     @property
@@ -241,6 +299,8 @@ class StreamRecognizer:
             self._t0, self._k = stamp, 0
         self._emit_until(stamp, y)
         self._prev = (stamp, y)
+        if self._continuous is not None and self._cut is not None and closed is None:
+            closed, self._cut = self._cut, None     # a label changed in this sample's frames
         return closed
 
     def _emit_until(self, stamp, y):
@@ -255,7 +315,9 @@ class StreamRecognizer:
                 t_prev, y_prev = self._prev
                 w = (t - t_prev) / (stamp - t_prev)
                 frame = y_prev + w * (y - y_prev)
-            if self._labeller is None:
+            if self._continuous is not None:
+                self._continuous_frame(frame)
+            elif self._labeller is None:
                 self._log_p, self._n = self._bank.update(frame)
             else:
                 self._label_frame(frame)
@@ -295,3 +357,45 @@ class StreamRecognizer:
         while len(self._pending) > self.delay:
             self._feed()
         return result
+
+    # -- continuous mode ---------------------------------------------------------------------
+    def _continuous_frame(self, frame):
+        """Filter one grid frame; a change of the label closes the segment before it."""
+        log_bs = [self.scale * b for b in self._bank.log_densities(frame)]
+        posterior = self._continuous.update(log_bs)
+        predictive = self._continuous.log_predictive / self.scale       # includes offsets
+        self._recent[self._k % self.window] = predictive
+        label = int(np.argmax(posterior))
+        if self._label is not None and label != self._label:
+            cut = self._segment_result(self._k)
+            if cut is not None and self._cut is None:   # push() returns one segment per sample
+                self._cut = cut
+            self._first, self._segment_sums = self._k, None
+        self._label = label
+        if self._segment_sums is None:
+            self._segment_sums = [predictive.copy(), posterior.copy()]
+        else:
+            self._segment_sums[0] += predictive
+            self._segment_sums[1] += posterior
+
+    def _recognition(self, scores, posterior, frames, stamp, start, best):
+        label = self.labels[best] if scores[best] >= self.threshold else UNKNOWN
+        return Recognition(self.labels, scores - self.offsets, posterior, int(frames), label,
+                           float(stamp), scores, float(start), by_posterior=True)
+
+    def _continuous_result(self):
+        """Return the running result: the filter's posterior, scores over the last window."""
+        n = min(self._k, self.window)
+        scores = self._recent.sum(axis=0) / n if n < self.window else self._recent.mean(axis=0)
+        posterior = self._continuous.posterior.copy()
+        return self._recognition(scores, posterior, n, self._prev[0],
+                                 self._stamp_of(self._k - n), int(np.argmax(posterior)))
+
+    def _segment_result(self, end):
+        """Return the segment of grid frames [first, end), or None if under min_duration_s."""
+        n = end - self._first
+        if self._segment_sums is None or n < self.min_frames:
+            return None
+        predictive, posterior = self._segment_sums
+        return self._recognition(predictive / n, posterior / n, n, self._stamp_of(end - 1),
+                                 self._stamp_of(self._first), self._label)

@@ -38,6 +38,7 @@ PUBLISH_RATE_HZ = 10.0    # window results per second of stream (the node's defa
 UNKNOWN_QUANTILE = 0.02   # the share of held-out library results the threshold turns unknown
 LAG_SHARES = (0.25, 0.5, 0.75)   # segment cuts: lag_s candidates, as shares of window_s
 QUANTILES = (0.02, 0.05, 0.1, 0.25)   # the trade-off reported: false unknown vs false label
+LIVE_MODES = ('window', 'continuous')   # modes publishing a result every publish period
 
 
 @dataclass(frozen=True)
@@ -213,18 +214,18 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
             closed = engine.push(stamp, y)
             if closed is not None:
                 segments.append((closed.start, closed.stamp + 1 / rate, closed.label,
-                                 float(np.max(closed.scores))))
-            if mode == 'window' and stamp - last_publish >= 1 / PUBLISH_RATE_HZ - 1e-9:
+                                 closed.best_score))
+            if mode in LIVE_MODES and stamp - last_publish >= 1 / PUBLISH_RATE_HZ - 1e-9:
                 result = engine.current()
                 if result is not None:
                     results.append((stamp, len(bounds) - 1, result.label,
-                                    float(np.max(result.scores))))
+                                    result.best_score))
                     last_publish = stamp
             k += 1
     closed = engine.end_segment()
-    if closed is not None and mode == 'segment':
+    if closed is not None and mode != 'window':
         segments.append((closed.start, closed.stamp + 1 / rate, closed.label,
-                         float(np.max(closed.scores))))
+                         closed.best_score))
     return {'bounds': bounds, 'results': results, 'segments': segments}
 
 

@@ -1,0 +1,136 @@
+"""
+Continuous recognition: one switching model over a library, filtered online.
+
+A label chain c_t over the C models of a bank switches rarely; under each label its own
+model's (product) state chain runs. Together they are one HMM over (c, s) pairs:
+
+    P(c, s | c', s') = (1 - rho) [c = c'] A_c(s', s) + rho (1 / C) entry_c(s),
+    P(c_1, s_1) = (1 / C) entry_c(s),        emission b_c(y, s) exp(offset_c),
+
+rho the per-frame switch hazard, entry_c where a model is entered (its start distribution:
+motions start at their start; 'uniform' per chain; or a mix of both). Its forward filter gives
+P(c_t | y_1..t) online at O(sum_c K_c) per frame (each model's transitions stay factorised:
+chains are contracted one by one, never building a joint matrix):
+
+    alpha_t(c, s) = b_c(y_t, s) [(1 - rho) (A_c' alpha_{t-1}(c))(s) + (rho / C) entry_c(s)]
+
+(alpha_{t-1} normalised, so the switch term needs no sum). Numerics: log space throughout
+(logspace.py's exact per-output shifts), normalised every frame, so nothing underflows
+whatever the gap between models: exact for any dynamic range, no bound to carry.
+"""
+from fhmm_ros.core import logspace
+from fhmm_ros.core.bank import GroupLogTransitions
+import numpy as np
+
+ENTRIES = ('start', 'uniform')
+
+
+def _logsumexp(x, axis=-1):
+    """Return log sum exp(x) along axis, shifted by its maximum (-inf when every x is)."""
+    top = np.max(x, axis=axis, keepdims=True)
+    top = np.maximum(top, -1e300)     # all -inf: exp(-inf - finite) = 0, the result -inf
+    out = np.log(np.sum(np.exp(x - top), axis=axis, keepdims=True)) + top
+    return np.squeeze(out, axis=axis)
+
+
+def entry_distribution(model, entry):
+    """Return per-chain entry distributions: 'start', 'uniform' or w in [0, 1] (w uniform)."""
+    startprobs, _ = model.chain_parameters()
+    if isinstance(entry, str):
+        if entry not in ENTRIES:
+            raise ValueError(f'entry must be one of {ENTRIES} or a share in [0, 1], '
+                             f'got {entry!r}')
+        w = 0.0 if entry == 'start' else 1.0
+    else:
+        w = float(entry)
+        if not 0.0 <= w <= 1.0:
+            raise ValueError(f'entry share must lie in [0, 1], got {entry!r}')
+    return [(1.0 - w) * np.asarray(p, dtype=float) + w / len(p) for p in startprobs]
+
+
+class _Group:
+    """Models of one chain shape: stacked (G, K) log alpha and log transitions."""
+
+    def __init__(self, models, entry):
+        params = [m.chain_parameters() for m in models]
+        self.sizes = [len(p) for p in params[0][0]]
+        self.log_trans = [GroupLogTransitions(np.stack([p[1][c] for p in params]))
+                          for c in range(len(self.sizes))]
+        self.log_entry = np.stack([logspace.log_start(entry_distribution(m, entry))
+                                   for m in models])                      # (G, K)
+
+    def log_step(self, la):
+        """Return log (A_c' alpha(c)) for (G, K) log vectors, chain by chain."""
+        G = la.shape[0]
+        x = la[:, None]
+        for n, t in zip(self.sizes, self.log_trans):
+            x = t.contract_group(x.reshape(G, 1, n, -1)).transpose(0, 1, 3, 2)
+        return x.reshape(G, -1)
+
+
+class ContinuousScorer:
+    """
+    Forward filter of the switching model over a bank of models: P(c_t | y_1..t).
+
+    update() takes one frame's per-model log-densities (BankScorer.log_densities) and returns
+    the class posterior. After it, ``log_predictive`` (C,) holds each class's predictive
+    log-density of that frame, log p(y_t | c_t = c, y_1..t-1) + offset_c, and ``log_evidence``
+    the whole model's log p(y_t | y_1..t-1). reset() restarts the filter from its prior.
+    """
+
+    def __init__(self, models, switch=0.01, entry='start', offsets=None):
+        models = list(models)
+        if not models:
+            raise ValueError('models is empty: a continuous scorer needs at least one model')
+        if not 0.0 < float(switch) < 1.0:
+            raise ValueError(f'switch (per-frame switch probability) must lie in (0, 1), '
+                             f'got {switch!r}')
+        self.switch = float(switch)
+        self.n_models = len(models)
+        self.offsets = (np.zeros(self.n_models) if offsets is None
+                        else np.asarray(offsets, dtype=float))
+        if self.offsets.shape != (self.n_models,) or not np.all(np.isfinite(self.offsets)):
+            raise ValueError(f'offsets must be {self.n_models} finite numbers')
+        keys = {}
+        for i, m in enumerate(models):
+            keys.setdefault(tuple(len(p) for p in m.chain_parameters()[0]), []).append(i)
+        self._groups = [(np.array(idx), _Group([models[i] for i in idx], entry))
+                        for idx in keys.values()]
+        self._log_stay = float(np.log1p(-self.switch))
+        self._log_switch = float(np.log(self.switch) - np.log(self.n_models))
+        self._log_prior = -float(np.log(self.n_models))
+        self._stay, self._switch_each = 1.0 - self.switch, self.switch / self.n_models
+        self.reset()
+
+    def reset(self):
+        """Forget the stream: the next frame starts from (1 / C) entry_c."""
+        self._alpha = None            # per group (G, K) log alpha, normalised over all groups
+        self.frames = 0
+        self.posterior = np.full(self.n_models, 1.0 / self.n_models)
+        self.log_predictive = np.zeros(self.n_models)
+        self.log_evidence = 0.0
+
+    def update(self, log_bs):
+        """Add one frame given its per-model (K_m,) log-densities; return P(c_t | y_1..t)."""
+        log_class = np.empty(self.n_models)
+        joint = []
+        with np.errstate(divide='ignore'):
+            for k, (idx, g) in enumerate(self._groups):
+                log_b = np.stack([log_bs[i] for i in idx]) + self.offsets[idx, None]
+                if self._alpha is None:
+                    pred = self._log_prior + g.log_entry
+                else:   # stay in c and move through A_c, or switch: rho / C, entered by entry_c
+                    pred = np.logaddexp(self._log_stay + g.log_step(self._alpha[k]),
+                                        self._log_switch + g.log_entry)
+                la = pred + log_b
+                log_class[idx] = _logsumexp(la, axis=1)
+                joint.append(la)
+            # P(c_t = c | y_1..t-1): A_c's rows and entry_c sum to 1, so no sum over states.
+            log_prior_class = np.log(self._stay * self.posterior + self._switch_each)
+        norm = float(_logsumexp(log_class))
+        self._alpha = [la - norm for la in joint]
+        self.log_evidence = norm
+        self.log_predictive = log_class - log_prior_class
+        self.posterior = np.exp(log_class - norm)
+        self.frames += 1
+        return self.posterior

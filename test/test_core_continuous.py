@@ -1,0 +1,127 @@
+"""The continuous scorer is the forward filter of one big HMM over (class, state) pairs."""
+from fhmm_ros.core import FactorialHMM, GaussianHMM
+from fhmm_ros.core.bank import BankScorer
+from fhmm_ros.core.continuous import ContinuousScorer, entry_distribution
+from fhmm_ros.core.online import frame_log_densities
+import numpy as np
+import pytest
+from scipy.special import logsumexp
+
+
+@pytest.fixture(scope='module')
+def models():
+    rng = np.random.default_rng(3)
+    data = [np.cumsum(rng.normal(size=(30, 2)), axis=0) * 0.3 for _ in range(3)]
+    return [GaussianHMM(n_states=3, n_iter=3, random_state=0).fit(data),
+            FactorialHMM(n_chains=2, n_states=[2, 3], topology='ergodic', n_iter=3,
+                         random_state=1).fit(data),
+            GaussianHMM(n_states=4, topology='ergodic', n_iter=3, random_state=2).fit(data)]
+
+
+def big_hmm(models, switch, entry):
+    """Explicit start distribution and (K, K) transition matrix of the switching model."""
+    C = len(models)
+    blocks, entries = [], []
+    for m in models:
+        _, transmats = m.chain_parameters()
+        A = np.ones((1, 1))
+        for T in transmats:              # joint state index in C order: chain 0 slowest
+            A = np.kron(A, T)
+        e = np.ones(1)
+        for p in entry_distribution(m, entry):
+            e = np.kron(e, p)
+        blocks.append(A)
+        entries.append(e)
+    sizes = [len(e) for e in entries]
+    K = sum(sizes)
+    start = np.concatenate(entries) / C
+    trans = np.zeros((K, K))
+    at = np.cumsum([0] + sizes)
+    for c, A in enumerate(blocks):
+        trans[at[c]:at[c + 1], at[c]:at[c + 1]] = (1 - switch) * A
+    trans += switch * start[None, :]           # from any (c', s'): rho (1 / C) entry_c(s)
+    np.testing.assert_allclose(trans.sum(axis=1), 1.0)
+    return start, trans, at
+
+
+def brute_filter(models, X, switch, entry, offsets):
+    """Class posteriors, class predictives and evidence per frame, log-space brute force."""
+    start, trans, at = big_hmm(models, switch, entry)
+    with np.errstate(divide='ignore'):
+        log_start, log_trans = np.log(start), np.log(trans)
+    log_b = np.concatenate([m.log_emissions(X) + o for m, o in zip(models, offsets)], axis=1)
+    out, la = [], None
+    for t in range(len(X)):
+        pred = log_start if la is None else logsumexp(la[:, None] + log_trans, axis=0)
+        joint = pred + log_b[t]
+        evidence = logsumexp(joint)
+        la = joint - evidence
+        post = np.array([np.exp(logsumexp(la[a:b])) for a, b in zip(at[:-1], at[1:])])
+        predictive = np.array([logsumexp(joint[a:b]) - logsumexp(pred[a:b])
+                               for a, b in zip(at[:-1], at[1:])])
+        out.append((post, predictive, evidence))
+    return out
+
+
+@pytest.mark.parametrize('switch,entry', [(0.05, 'start'), (0.2, 'uniform'), (1e-4, 0.3)])
+def test_class_posteriors_equal_the_big_hmm_forward_filter(models, switch, entry):
+    rng = np.random.default_rng(7)
+    X = rng.normal(size=(25, 2)) * 1.5
+    offsets = np.array([0.0, 0.4, -0.3])
+    expected = brute_filter(models, X, switch, entry, offsets)
+    scorer = ContinuousScorer(models, switch, entry, offsets)
+    bank = BankScorer(models)
+    for y, (post, predictive, evidence) in zip(X, expected):
+        got = scorer.update(bank.log_densities(y))
+        np.testing.assert_allclose(got, post, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(scorer.log_predictive, predictive, rtol=0, atol=1e-9)
+        assert scorer.log_evidence == pytest.approx(evidence, abs=1e-9)
+
+
+def test_far_frames_do_not_underflow_and_still_match(models):
+    """Frames thousands of nats from every state: log space keeps every class exact."""
+    rng = np.random.default_rng(8)
+    X = np.concatenate([rng.normal(size=(6, 2)), rng.normal(size=(6, 2)) * 60.0,
+                        rng.normal(size=(6, 2))])
+    expected = brute_filter(models, X, 1e-3, 'start', np.zeros(3))
+    scorer = ContinuousScorer(models, 1e-3, 'start')
+    for y, (post, _, evidence) in zip(X, expected):
+        got = scorer.update([frame_log_densities(m, y) for m in models])
+        np.testing.assert_allclose(got, post, rtol=0, atol=1e-9)
+        assert np.isfinite(scorer.log_evidence)
+        assert scorer.log_evidence == pytest.approx(evidence, rel=1e-12)
+
+
+def test_reset_restarts_from_the_prior(models):
+    rng = np.random.default_rng(9)
+    X = rng.normal(size=(20, 2))
+    scorer = ContinuousScorer(models, 0.01, 'start')
+    for y in X:
+        scorer.update([frame_log_densities(m, y) for m in models])
+    scorer.reset()
+    assert scorer.frames == 0
+    fresh = ContinuousScorer(models, 0.01, 'start')
+    for y in X[10:]:
+        a = scorer.update([frame_log_densities(m, y) for m in models])
+        b = fresh.update([frame_log_densities(m, y) for m in models])
+    np.testing.assert_array_equal(a, b)
+
+
+def test_bank_log_densities_are_each_models_own(models):
+    bank = BankScorer(models)
+    y = np.array([0.3, -0.2])
+    for got, m in zip(bank.log_densities(y), models):
+        np.testing.assert_allclose(got, frame_log_densities(m, y), rtol=1e-12)
+
+
+def test_bad_parameters_are_refused_with_their_name(models):
+    with pytest.raises(ValueError, match='switch'):
+        ContinuousScorer(models, 0.0)
+    with pytest.raises(ValueError, match='entry'):
+        ContinuousScorer(models, 0.1, 'middle')
+    with pytest.raises(ValueError, match='entry share'):
+        ContinuousScorer(models, 0.1, 1.5)
+    with pytest.raises(ValueError, match='offsets'):
+        ContinuousScorer(models, 0.1, 'start', [0.0])
+    with pytest.raises(ValueError, match='empty'):
+        ContinuousScorer([], 0.1)

@@ -1,0 +1,106 @@
+"""The engine's continuous mode: the switching filter on the frame grid, cut where it changes."""
+from fhmm_ros.core import FactorialHMM
+from fhmm_ros.core.continuous import ContinuousScorer
+from fhmm_ros.core.engine import StreamRecognizer
+from fhmm_ros.core.online import frame_log_densities
+from fhmm_ros.library import Library, MotionModel
+import numpy as np
+import pytest
+
+RATE = 30.0
+JOINTS = ('a', 'b', 'c')
+
+
+def wave(freq, frames, rng, phase=0.0):
+    t = np.arange(frames)[:, None] / RATE
+    return np.sin(2 * np.pi * freq * t + phase + np.arange(3)) + rng.normal(0, 0.05, (frames, 3))
+
+
+@pytest.fixture(scope='module')
+def lib():
+    rng = np.random.default_rng(0)
+    models = []
+    for label, freq in (('slow', 0.5), ('fast', 2.0)):
+        X = [wave(freq, 60, rng, p) for p in (0.0, 0.3, 0.6)]
+        model = FactorialHMM(n_chains=2, n_states=4, n_iter=10, random_state=0).fit(X)
+        models.append(MotionModel(label, model, JOINTS, RATE))
+    return Library(models)
+
+
+def feed(engine, X, start=1.0):
+    closed, live = [], []
+    for k, y in enumerate(X):
+        result = engine.push(start + k / RATE, y)
+        if result is not None:
+            closed.append(result)
+        live.append(engine.current())
+    return closed, live
+
+
+def test_results_are_the_switching_filter_on_scaled_emissions(lib):
+    X = np.concatenate([wave(0.5, 40, np.random.default_rng(1)),
+                        wave(2.0, 40, np.random.default_rng(2))])
+    engine = StreamRecognizer(lib, mode='continuous', window_s=0.5, min_duration_s=0.0,
+                              switch=0.01, scale=0.2, entry='uniform')
+    models = [m.model for m in lib]
+    oracle = ContinuousScorer(models, 0.01, 'uniform')
+    _, live = feed(engine, X)
+    recent = []
+    for y, result in zip(X, live):
+        post = oracle.update([0.2 * frame_log_densities(m, y) for m in models])
+        recent = (recent + [oracle.log_predictive / 0.2])[-15:]
+        np.testing.assert_allclose(result.posterior, post, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(result.scores, np.mean(recent, axis=0), rtol=1e-10)
+        assert result.label == lib.labels[int(np.argmax(post))] == result.best
+        assert result.frames == len(recent)
+    assert live[30].label == 'slow' and live[-1].label == 'fast'
+
+
+def test_a_label_change_closes_the_segment_where_it_changed(lib):
+    X = np.concatenate([wave(0.5, 45, np.random.default_rng(3)),
+                        wave(2.0, 45, np.random.default_rng(4))])
+    engine = StreamRecognizer(lib, mode='continuous', min_duration_s=0.3)
+    closed, live = feed(engine, X)
+    labels = [r.label for r in live[9:]]
+    changes = [k + 9 for k in range(1, len(labels)) if labels[k] != labels[k - 1]]
+    assert len(closed) == len(changes) >= 1
+    first = closed[0]
+    assert first.label == 'slow' and first.start == pytest.approx(1.0)
+    assert first.stamp == pytest.approx(1.0 + (changes[0] - 1) / RATE)
+    assert abs(changes[-1] - 45) <= 15              # it switched near the true boundary
+    last = engine.end_segment()
+    assert last.label == 'fast' and last.start == pytest.approx(1.0 + changes[-1] / RATE)
+    assert last.frames == len(X) - changes[-1]
+
+
+def test_a_gap_restarts_the_filter(lib):
+    rng = np.random.default_rng(5)
+    A, B = wave(0.5, 40, rng), wave(2.0, 30, rng)
+    engine = StreamRecognizer(lib, mode='continuous', min_duration_s=0.0, gap_s=0.5)
+    feed(engine, A)
+    closed, live = feed(engine, B, start=10.0)
+    fresh = StreamRecognizer(lib, mode='continuous', min_duration_s=0.0)
+    _, expected = feed(fresh, B, start=10.0)
+    assert closed and closed[0].label == 'slow' and closed[0].frames == 40
+    for a, b in zip(live, expected):
+        np.testing.assert_array_equal(a.posterior, b.posterior)
+    engine.end_segment()
+    assert engine.frames == 0 and engine.current() is None
+
+
+def test_library_calibration_sets_the_parameters_and_the_threshold(lib):
+    record = {'continuous': {'switch': 0.02, 'scale': 0.5, 'entry': 'uniform'},
+              'threshold': {'continuous': 1e9, 'window': 0.0}}
+    cal = Library(list(lib), records={'recognition': record})
+    engine = StreamRecognizer(cal, mode='continuous', min_duration_s=0.0)
+    assert engine.continuous == record['continuous'] and engine.threshold == 1e9
+    _, live = feed(engine, wave(2.0, 20, np.random.default_rng(6)))
+    last = live[-1]
+    assert last.label == 'unknown' and last.best == lib.labels[int(np.argmax(last.posterior))]
+    assert last.best_score == last.scores[lib.labels.index(last.best)] < 1e9
+    own = StreamRecognizer(cal, mode='continuous', switch=0.1, scale=1.0, threshold=-1e9)
+    assert own.continuous == {'switch': 0.1, 'scale': 1.0, 'entry': 'uniform'}
+    with pytest.raises(ValueError, match='scale'):
+        StreamRecognizer(lib, mode='continuous', scale=0.0)
+    with pytest.raises(ValueError, match='switch'):
+        StreamRecognizer(lib, mode='continuous', switch=1.0)
