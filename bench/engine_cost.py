@@ -4,7 +4,9 @@ Per-frame cost of the recognizer's engine (fhmm_ros.core.engine), now against a 
 The baseline is the engine as committed at --baseline REF (git show), loaded in this same
 process, on the same library and stream: window mode (a result every frame, as
 publish_rate_hz:=0), segment mode with gap boundaries and, for this engine only, segment mode
-with label boundaries (window labeller + segment scorer). --models LIB times another library
+with label boundaries (window labeller + segment scorer) and continuous mode (the switching
+filter, a result every frame), the last column its ratio to this engine's window mode on
+the same library (the continuous mode's target: <= 1.5x). --models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Prints µs per frame and the ratio.
 Usage: python bench/engine_cost.py [--frames 1500] [--baseline 694d9ea] [--models DIR ...]
 """
@@ -70,7 +72,8 @@ def main(argv=None):
     X0 = stream(base_lib, args.frames)
     base_us = per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
                         X0, base_lib.rate_hz, True) * 1e6
-    print(f'{"library":<40} {"mode":<24} {"µs/frame":>9} {"vs baseline window":>19}')
+    print(f'{"library":<40} {"mode":<24} {"µs/frame":>9} {"vs baseline window":>19} '
+          f'{"vs window here":>15}')
     print(f'{"default (baseline engine)":<40} {"window 2 s":<24} {base_us:9.1f} {1.0:18.2f}x')
     for folder in [None] + list(args.models):
         lib = load_library(folder)
@@ -81,11 +84,15 @@ def main(argv=None):
         cases = [(f'window {w:g} s', {'mode': 'window', 'window_s': w}, True),
                  ('segment, gap', {'mode': 'segment'}, False),
                  (f'segment, labels ({w:g} s)', {'mode': 'segment', 'window_s': w,
-                                                 'boundaries': 'labels'}, False)]
+                                                 'boundaries': 'labels'}, False),
+                 ('continuous', {'mode': 'continuous', 'window_s': w}, True)]
+        here = None
         for label, kwargs, window in cases:
             us = per_frame(lambda: current.StreamRecognizer(lib, **kwargs), X, lib.rate_hz,
                            window) * 1e6
-            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x')
+            here = us if here is None else here      # the first case: window mode
+            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x '
+                  f'{us / here:14.2f}x')
         if folder is None:
             seg = per_frame(lambda: old.StreamRecognizer(lib, mode='segment'), X, lib.rate_hz,
                             False) * 1e6

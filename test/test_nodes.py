@@ -153,6 +153,25 @@ def test_joints_are_matched_by_name_in_any_order_with_extras(recognizer):
     assert node.stats.rejected == 0
 
 
+@pytest.mark.parametrize('recognizer', [{'mode': 'continuous', 'publish_rate_hz': 0.0,
+                                         'gap_s': 30.0}], indirect=True)
+def test_continuous_mode_follows_motions_back_to_back_and_resets(recognizer):
+    node, probe = recognizer
+    A, B = motion('squat1Reps'), motion('throwBasketball')
+    probe.stream(np.vstack([A, B]))
+    assert probe.wait_for(lambda: len(probe.labels) >= len(A) + len(B) - node.engine.min_frames)
+    assert probe.labels[len(A) - node.engine.min_frames - 1] == 'squat1Reps'
+    assert probe.labels[-1] == 'throwBasketball'
+    assert node.stats.segments >= 1                  # the label change cut a segment
+    assert sum(probe.scores[-1].velocity) == pytest.approx(1.0)
+    client = probe.node.create_client(Trigger, 'recognizer/reset')
+    assert client.wait_for_service(timeout_sec=5.0)
+    future = client.call_async(Trigger.Request())
+    assert probe.wait_for(future.done)
+    assert future.result().success and 'restarted' in future.result().message
+    assert 'throwBasketball' in future.result().message and node.engine.frames == 0
+
+
 @pytest.mark.parametrize('recognizer', [{'mode': 'segment'}], indirect=True)
 def test_segment_mode_publishes_each_segment_when_a_gap_ends_it(recognizer):
     node, probe = recognizer

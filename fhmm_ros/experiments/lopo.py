@@ -7,13 +7,15 @@ model start states), per-class accuracy, confusions, and the stream figures: the
 performer's takes concatenated in a seeded shuffled order into one continuous 30 Hz stream,
 scored by the recognizer node's own engine (fhmm_ros.core.engine) in window mode (a result
 every publish period, counted from 1 s into each take) and in segment mode with automatic
-boundaries (per-segment accuracy, boundary error).
+boundaries (per-segment accuracy, boundary error), and in continuous mode (the switching
+model's filter: its results scored as window mode's, its label-change cuts as segments).
 
 Settings are chosen without the test takes (nested): for an outer fold, each candidate is
 scored by the inner LOPO on the training performers only (train on one, test on the other),
 and the per-model offsets and unknown thresholds are calibrated on those inner held-out
-scores as well. The default library's calibration comes from the outer folds' held-out
-scores (its performers are all of them).
+scores as well, and so are the continuous mode's switch hazard, emission scale and entry
+(CONTINUOUS_GRID, best inner share of results right). The default library's calibration
+comes from the outer folds' held-out scores (its performers are all of them).
 
 Training goes through train_models() only, so it can be re-pointed to another training
 layer in one place. Fold libraries are cached by a hash of (settings, training takes and
@@ -26,7 +28,7 @@ import math
 import pathlib
 import re
 
-from fhmm_ros.core.engine import StreamRecognizer, UNKNOWN
+from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, StreamRecognizer, UNKNOWN
 from fhmm_ros.library import load_library
 import numpy as np
 from scipy.optimize import minimize
@@ -39,6 +41,11 @@ UNKNOWN_QUANTILE = 0.02   # the share of held-out library results the threshold 
 LAG_SHARES = (0.25, 0.5, 0.75)   # segment cuts: lag_s candidates, as shares of window_s
 QUANTILES = (0.02, 0.05, 0.1, 0.25)   # the trade-off reported: false unknown vs false label
 LIVE_MODES = ('window', 'continuous')   # modes publishing a result every publish period
+# Continuous mode's free parameters, chosen on the inner folds: per-frame switch hazard,
+# emission scale (the weight of one 30 Hz frame's log-density; frames are far from
+# independent) and where a model is entered.
+CONTINUOUS_GRID = {'switch': (1e-2, 1e-3, 1e-4), 'scale': (0.1, 0.03, 0.01),
+                   'entry': ('start', 'uniform')}
 
 
 @dataclass(frozen=True)
@@ -193,9 +200,10 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     """
     Stream takes back to back (seeded shuffled order) through the engine; score its results.
 
-    Returns a dict: window mode 'results' [(stamp, stream take index, label, best calibrated
-    score)] at PUBLISH_RATE_HZ; segment mode 'segments' [(start, end, label, score)] with
-    boundaries from the window labels; 'bounds' [(start, end, label, take index)] of the
+    Returns a dict: window and continuous modes 'results' [(stamp, stream take index, label,
+    the winner's calibrated score)] at PUBLISH_RATE_HZ; segment and continuous modes
+    'segments' [(start, end, label, score)] with boundaries from the window labels (segment)
+    or where the continuous label changes; 'bounds' [(start, end, label, take index)] of the
     takes in stream order.
     """
     rate = lib.rate_hz
@@ -203,7 +211,7 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     engine = StreamRecognizer(lib, mode=mode, window_s=window_s, min_duration_s=0.5,
                               threshold=threshold, offsets=offsets,
                               boundaries='labels' if mode == 'segment' else 'gap',
-                              **engine_options)
+                              **engine_options)   # continuous: switch, scale, entry
     bounds, results, segments = [], [], []
     k, last_publish = 0, -math.inf
     for i in order:
@@ -348,11 +356,40 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0):
                                               lag_s=share * window_s)) for f in folds]
         lags[share * window_s] = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
                                                 for g in figures]))
+    continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
-            'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best)},
+            'continuous': continuous,
+            'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best),
+                          'continuous': _threshold(continuous_best)},
             'by_quantile': {q: {'segment': _threshold(seg_best, q),
-                                'window': _threshold(window_best, q)} for q in QUANTILES},
+                                'window': _threshold(window_best, q),
+                                'continuous': _threshold(continuous_best, q)}
+                            for q in QUANTILES},
             'crossfit_accuracy': float(np.mean(cross)) if cross else math.nan}
+
+
+def choose_continuous(folds, offsets, window_s=2.0, seed=0, grid=None):
+    """
+    Pick continuous mode's parameters by the held-out folds' share of results right.
+
+    Returns ({'switch', 'scale', 'entry'}, best calibrated scores of the pick's counted
+    results, pooled over folds: the unknown threshold's calibration data). Ties keep the
+    first candidate of the grid (CONTINUOUS_GRID's order).
+    """
+    grid = CONTINUOUS_GRID if grid is None else grid
+    best, best_accuracy, best_scores = None, -1.0, np.empty(0)
+    for switch in grid['switch']:
+        for scale in grid['scale']:
+            for entry in grid['entry']:
+                params = {'switch': switch, 'scale': scale, 'entry': entry}
+                streams = [run_stream(f['lib'], f['takes'], 'continuous', offsets,
+                                      -math.inf, window_s, seed, **params) for f in folds]
+                accuracy = float(np.mean([window_figures(s)['accuracy'] for s in streams]))
+                if accuracy > best_accuracy:
+                    best, best_accuracy = params, accuracy
+                    best_scores = np.array([score for s in streams
+                                            for _, _, score in counted_results(s)])
+    return best, best_scores
 
 
 # -- one outer fold ---------------------------------------------------------------------------
@@ -389,6 +426,14 @@ def evaluate_outer(lib, test, calib, window_s=2.0, seed=0, leave_out=True):
     segment = run_stream(lib, test, 'segment', offsets, -math.inf, window_s, seed,
                          lag_s=calib['lag_s'])
     out['segment'] = segment_figures(segment)
+    params = calib.get('continuous') or CONTINUOUS_DEFAULTS
+    continuous = run_stream(lib, test, 'continuous', offsets, -math.inf, window_s, seed,
+                            **params)
+    out['continuous'] = window_figures(continuous)
+    out['continuous_thresholded'] = window_figures(continuous,
+                                                   thr.get('continuous', -math.inf))
+    out['continuous_segment'] = segment_figures(continuous)
+    out['continuous_parameters'] = dict(params)
     best_take = calibrated.max(axis=1)
     best_window = np.array([score for _, _, score in counted_results(window)])
     out['tradeoff'] = {q: {'false_unknown_takes': float(np.mean(best_take < t['segment'])),
@@ -521,6 +566,7 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
     return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
             'lag_s': calib['lag_s'],
+            'continuous': calib['continuous'],
             'normaliser': normaliser, 'window_s': float(window_s),
             'unknown_quantile': UNKNOWN_QUANTILE,
             'chosen_by': 'leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and '
@@ -573,6 +619,7 @@ def summary(results):
     win_unknown = sum(r['window_thresholded']['unknown'] for r in results) / max(
         sum(r['window_thresholded']['results'] for r in results), 1)
     seg = [r['segment'] for r in results]
+    cont = continuous_summary(results)
     lco = [r['leave_class_out'] for r in results if 'leave_class_out' in r]
     tradeoff = {q: {k: float(np.mean([r['tradeoff'][q][k] for r in results]))
                     for k in results[0]['tradeoff'][q]} for q in results[0]['tradeoff']}
@@ -595,11 +642,36 @@ def summary(results):
         'boundary_error_median_s': float(np.median([s['boundary_error_median_s']
                                                     for s in seg])),
         'boundary_within_0.5s': float(np.mean([s['boundary_within_0.5s'] for s in seg])),
+        **cont,
         'false_unknown_takes': sum(r['false_unknown_takes'] for r in results) / max(takes, 1),
         'false_label_takes': sum(x['takes_labelled'] for x in lco) / max(
             sum(x['takes'] for x in lco), 1) if lco else math.nan,
         'false_label_window': sum(x['window_labelled'] for x in lco) / max(
             sum(x['window_results'] for x in lco), 1) if lco else math.nan,
+    }
+
+
+def continuous_summary(results):
+    """Pool continuous mode's figures over folds (NaN for reports that predate it)."""
+    if not all('continuous' in r for r in results):
+        return {k: math.nan for k in ('continuous_accuracy', 'continuous_accuracy_thresholded',
+                                      'continuous_segment_accuracy',
+                                      'continuous_segment_take_accuracy',
+                                      'continuous_boundary_error_median_s')} | {
+            'continuous_segments': 0}
+    n = sum(r['continuous']['results'] for r in results)
+    seg = [r['continuous_segment'] for r in results]
+    return {
+        'continuous_accuracy': sum(r['continuous']['right'] for r in results) / max(n, 1),
+        'continuous_accuracy_thresholded': sum(r['continuous_thresholded']['right']
+                                               for r in results) / max(n, 1),
+        'continuous_segment_accuracy': sum(s['segments_right'] for s in seg) / max(
+            sum(s['segments'] for s in seg), 1),
+        'continuous_segments': sum(s['segments'] for s in seg),
+        'continuous_segment_take_accuracy': sum(s['takes_right'] for s in seg) / max(
+            sum(s['takes'] for s in seg), 1),
+        'continuous_boundary_error_median_s': float(np.median(
+            [s['boundary_error_median_s'] for s in seg])),
     }
 
 
@@ -618,8 +690,10 @@ def markdown(report):
     pct = '{:.1%}'.format
     lines = ['| setting (train / normaliser / window) | take | worst class | window | '
              'window, unknown on | segment (auto) | segment takes | boundary median s | '
+             'continuous | continuous, unknown on | continuous segments | continuous '
+             'segment takes | continuous boundary median s | '
              'false unknown (takes / window) | false label (takes / window) |',
-             '|---|---|---|---|---|---|---|---|---|---|']
+             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     for key, v in s.items():
         name = '**nested: each fold picks by inner LOPO**' if key == 'nested' else key
         if key == report['choice']:
@@ -630,6 +704,10 @@ def markdown(report):
             f"{pct(v['window_accuracy'])} | {pct(v['window_accuracy_thresholded'])} | "
             f"{pct(v['segment_accuracy'])} ({v['segments']} segments) | "
             f"{pct(v['segment_take_accuracy'])} | {v['boundary_error_median_s']:.2f} | "
+            f"{pct(v['continuous_accuracy'])} | {pct(v['continuous_accuracy_thresholded'])} | "
+            f"{pct(v['continuous_segment_accuracy'])} ({v['continuous_segments']} segments) | "
+            f"{pct(v['continuous_segment_take_accuracy'])} | "
+            f"{v['continuous_boundary_error_median_s']:.2f} | "
             f"{pct(v['false_unknown_takes'])} / {pct(v['window_false_unknown'])} | "
             f"{pct(v['false_label_takes'])} / {pct(v['false_label_window'])} |")
     lines += ['', f"Unknown threshold trade-off ({report['choice']}; thresholds from the inner "
@@ -644,4 +722,11 @@ def markdown(report):
     lines.append('')
     lines.append('Nested picks: ' + '; '.join(f'{p}: {f["nested_choice"]}'
                                               for p, f in report['folds'].items()))
+    picks = [f['results'][f['nested_choice']].get('continuous_parameters')
+             for f in report['folds'].values()]
+    if all(picks):
+        lines.append('')
+        lines.append('Continuous parameters (inner folds): ' + '; '.join(
+            f'{p}: switch {c["switch"]:g}, scale {c["scale"]:g}, entry {c["entry"]}'
+            for p, c in zip(report['folds'], picks)))
     return '\n'.join(lines) + '\n'

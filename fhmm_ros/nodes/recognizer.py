@@ -7,8 +7,10 @@ Subscribes joint_states (sensor_msgs/JointState, joints matched by name) and pub
 position = log-likelihood per frame, velocity = posterior probability with equal priors,
 effort = calibrated score: log-likelihood per frame + the library's per-model offset, whose
 argmax is the label; header.stamp = the last input's stamp) and /diagnostics. Service
-~/reset (std_srvs/Trigger) ends the current segment (segment mode) or clears the window
-between the last sample received before it and the next one. See docs/ros.md.
+~/reset (std_srvs/Trigger) ends the current segment (segment mode), clears the window or
+restarts the continuous filter between the last sample received before it and the next one.
+In continuous mode the velocity field is P(label | stream so far) and the label its argmax;
+position/effort are per-frame scores over the last window_s. See docs/ros.md.
 """
 import collections
 import math
@@ -29,6 +31,7 @@ from std_srvs.srv import Trigger
 # Every reason a JointState can be refused for; each is counted on /diagnostics.
 REASONS = ('length_mismatch', 'duplicate_names', 'missing_joints', 'non_finite',
            'out_of_range', 'stamp_not_increasing', 'internal_error')
+LIVE_MODES = ('window', 'continuous')   # modes publishing at publish_rate_hz
 FROM_LIBRARY = -1e9     # threshold default: the library's calibrated one (or never unknown)
 DEFAULT_WINDOW_S = 2.0  # window_s when neither the parameter nor the library gives one
 
@@ -42,16 +45,20 @@ class Recognizer(Node):
         p.declare('models_dir', '', 'Model library folder; empty: the default library shipped '
                   'with fhmm_ros', read_only=True)
         p.declare('mode', 'window', f'Recognition mode, one of {MODES}: window = the last '
-                  'window_s seconds, sliding; segment = everything since ~/reset or a gap',
+                  'window_s seconds, sliding; segment = everything since ~/reset or a gap; '
+                  'continuous = a switching model over the library filtered since the '
+                  'stream started (parameters from the library calibration)',
                   read_only=True, choices=MODES)
         p.declare('window_s', 0.0, 'Window length in seconds (window mode; segment mode with '
-                  "boundaries:=labels); 0 = the library's calibrated one, else "
+                  'boundaries:=labels; continuous mode: the span of its scores); 0 = the '
+                  "library's calibrated one, else "
                   f'{DEFAULT_WINDOW_S:g}', read_only=True, low=0.0, high=60.0)
         p.declare('n_filters', 4, 'Staggered forward filters per model (window mode): the '
                   'window spans window_s * (1 - 1/n_filters) .. window_s', read_only=True,
                   low=1, high=32)
-        p.declare('publish_rate_hz', 10.0, 'Window mode: label/likelihood messages per second '
-                  'of stream time; 0 = one per model frame', low=0.0, high=1000.0)
+        p.declare('publish_rate_hz', 10.0, 'Window and continuous modes: label/likelihood '
+                  'messages per second of stream time; 0 = one per model frame', low=0.0,
+                  high=1000.0)
         p.declare('threshold', FROM_LIBRARY, 'Calibrated score per frame the best model must '
                   'reach; below it the label is "unknown". -1e9 (default): the library\'s '
                   'calibrated threshold for the mode (never unknown if it has none)',
@@ -113,7 +120,9 @@ class Recognizer(Node):
             f'{len(self.library)} models ({", ".join(self.library.labels)}) at '
             f'{self.library.rate_hz:g} Hz from {self.library.path} ({calibrated}); mode '
             f'{p.get("mode")}, window {self.window_s:g} s, threshold {self.engine.threshold:.4g}'
-            + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else ''))
+            + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else '')
+            + (f', continuous {self.engine.continuous}' if p.get('mode') == 'continuous'
+               else ''))
 
     # -- parameters --------------------------------------------------------------------------
     def _threshold(self, value):
@@ -181,10 +190,9 @@ class Recognizer(Node):
             self.stats.accepted += 1
             self._stamp_lag.append(self.get_clock().now().nanoseconds * 1e-9 - stamp)
             if closed is not None:
-                self._publish(closed, self._segment_stamp(closed, self._last_stamp_msg))
-                self.stats.segments += 1
+                self._segment_closed(closed, self._segment_stamp(closed, self._last_stamp_msg))
             self._last_stamp_msg = stamp_msg
-            if self.engine.mode == 'window':
+            if self.engine.mode in LIVE_MODES:
                 self._publish_window(stamp)
         except Rejected as exc:
             self.stats.reject(exc.reason)
@@ -223,6 +231,14 @@ class Recognizer(Node):
         self.stats.published += 1
         self._log_result(result)
 
+    def _segment_closed(self, closed, stamp_msg):
+        """Publish a closed segment (segment mode); continuous mode's label cuts are logged."""
+        self.stats.segments += 1
+        if self.engine.mode == 'segment':
+            self._publish(closed, stamp_msg)
+        else:                 # its labels went out live; a segment is its summary
+            self._log_segment(closed)
+
     def _segment_stamp(self, closed, fallback):
         """Stamp a segment cut at a label change with its own last frame (it ends earlier)."""
         if self.engine.boundaries != 'labels' or not 0 <= closed.stamp < 2 ** 31:
@@ -237,24 +253,26 @@ class Recognizer(Node):
     def _log_result(self, result):
         """INFO per segment result; per window label change, at most one per log_period_s."""
         if self.engine.mode == 'segment':
-            start = '' if result.start is None else f'{result.start:.2f} .. '
-            self.get_logger().info(f'segment {start}{result.stamp:.2f} s: {result.label} '
-                                   f'({result.frames} frames, best {result.best} '
-                                   f'{float(np.max(result.scores)):.3g}/frame)')
+            self._log_segment(result)
             return
         now = time.monotonic()
         if result.label != self._logged_label and now - self._logged_at >= self.log_period:
             self.get_logger().info(f'window at {result.stamp:.2f} s: {result.label}')
             self._logged_label, self._logged_at = result.label, now
 
+    def _log_segment(self, result):
+        start = '' if result.start is None else f'{result.start:.2f} .. '
+        self.get_logger().info(f'segment {start}{result.stamp:.2f} s: {result.label} '
+                               f'({result.frames} frames, best {result.best} '
+                               f'{result.best_score:.3g}/frame)')
+
     # -- segment ends ------------------------------------------------------------------------
     def _end_segment(self, silence=False):
         """Close the segment (segment mode: publish it) or clear the window."""
         closed = self.engine.end_stream() if silence else self.engine.end_segment()
         self._last_publish = -math.inf
-        if closed is not None and self.engine.mode == 'segment':
-            self._publish(closed, self._last_stamp_msg)
-            self.stats.segments += 1
+        if closed is not None and self.engine.mode != 'window':
+            self._segment_closed(closed, self._last_stamp_msg)
         return closed
 
     def _check_silence(self):
@@ -272,6 +290,10 @@ class Recognizer(Node):
             response.success = True
             if self.engine.mode == 'window':
                 response.message = 'window cleared'
+            elif self.engine.mode == 'continuous':
+                response.message = 'continuous filter restarted' + (
+                    '' if closed is None else f'; last segment {closed.label} over '
+                    f'{closed.frames} frames')
             elif closed is None:
                 response.message = 'segment ended; too short to report'
             else:
