@@ -78,6 +78,47 @@ def test_class_posteriors_equal_the_big_hmm_forward_filter(models, switch, entry
         assert scorer.log_evidence == pytest.approx(evidence, abs=1e-9)
 
 
+def brute_run_starts(models, X, switch, entry):
+    """E[first frame of the run | c_t = c, y_1..t] from states augmented with that frame."""
+    start, trans, at = big_hmm(models, switch, entry)
+    K, C = len(start), len(models)
+    stay = trans - switch * start[None, :]             # the no-switch part, block diagonal
+    log_b = np.concatenate([m.log_emissions(X) for m in models], axis=1)
+    with np.errstate(divide='ignore'):
+        log_start, log_stay = np.log(start), np.log(stay)
+    la = np.full((len(X), K), -np.inf)                  # la[e, state]: the run began at e
+    out = []
+    for t in range(len(X)):
+        if t == 0:
+            la[0] = log_start + log_b[0]
+        else:
+            total = logsumexp(la)
+            la = logsumexp(la[:, :, None] + log_stay[None], axis=1) + log_b[t][None]
+            la[t] = np.log(switch) + total + log_start + log_b[t]
+        la -= logsumexp(la)
+        w = np.exp(la)
+        out.append(np.array([np.sum(w[:, a:b] * np.arange(len(X))[:, None]) / w[:, a:b].sum()
+                             for a, b in zip(at[:-1], at[1:])]))
+    assert len(out[0]) == C
+    return out
+
+
+@pytest.mark.parametrize('switch,entry', [(0.1, 'start'), (0.01, 'uniform')])
+def test_run_starts_equal_the_augmented_brute_filter(models, switch, entry):
+    rng = np.random.default_rng(11)
+    X = rng.normal(size=(14, 2)) * 1.2
+    expected = brute_run_starts(models, X, switch, entry)
+    scorer = ContinuousScorer(models, switch, entry, track_entry=True)
+    plain = ContinuousScorer(models, switch, entry)
+    for y, starts in zip(X, expected):
+        log_bs = [frame_log_densities(m, y) for m in models]
+        np.testing.assert_array_equal(scorer.update(log_bs), plain.update(log_bs))
+        got = [scorer.run_start(c) for c in range(len(models))]
+        np.testing.assert_allclose(got, starts, rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match='track_entry'):
+        plain.run_start(0)
+
+
 def test_far_frames_do_not_underflow_and_still_match(models):
     """Frames thousands of nats from every state: log space keeps every class exact."""
     rng = np.random.default_rng(8)

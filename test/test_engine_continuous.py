@@ -9,6 +9,7 @@ import pytest
 
 RATE = 30.0
 JOINTS = ('a', 'b', 'c')
+SHIFT = {'slow': 0.0, 'fast': 1.5}    # the two motions differ in pose as well as speed
 
 
 def wave(freq, frames, rng, phase=0.0):
@@ -21,7 +22,7 @@ def lib():
     rng = np.random.default_rng(0)
     models = []
     for label, freq in (('slow', 0.5), ('fast', 2.0)):
-        X = [wave(freq, 60, rng, p) for p in (0.0, 0.3, 0.6)]
+        X = [wave(freq, 60, rng, p) + SHIFT[label] for p in (0.0, 0.3, 0.6)]
         model = FactorialHMM(n_chains=2, n_states=4, n_iter=10, random_state=0).fit(X)
         models.append(MotionModel(label, model, JOINTS, RATE))
     return Library(models)
@@ -39,7 +40,7 @@ def feed(engine, X, start=1.0):
 
 def test_results_are_the_switching_filter_on_scaled_emissions(lib):
     X = np.concatenate([wave(0.5, 40, np.random.default_rng(1)),
-                        wave(2.0, 40, np.random.default_rng(2))])
+                        wave(2.0, 40, np.random.default_rng(2)) + SHIFT['fast']])
     engine = StreamRecognizer(lib, mode='continuous', window_s=0.5, min_duration_s=0.0,
                               switch=0.01, scale=0.2, entry='uniform')
     models = [m.model for m in lib]
@@ -56,26 +57,32 @@ def test_results_are_the_switching_filter_on_scaled_emissions(lib):
     assert live[30].label == 'slow' and live[-1].label == 'fast'
 
 
-def test_a_label_change_closes_the_segment_where_it_changed(lib):
+def test_a_label_change_cuts_the_segment_where_the_new_run_began(lib):
     X = np.concatenate([wave(0.5, 45, np.random.default_rng(3)),
-                        wave(2.0, 45, np.random.default_rng(4))])
-    engine = StreamRecognizer(lib, mode='continuous', min_duration_s=0.3)
+                        wave(2.0, 45, np.random.default_rng(4)) + SHIFT['fast']])
+    engine = StreamRecognizer(lib, mode='continuous', min_duration_s=0.3, scale=0.03,
+                              switch=0.01)
     closed, live = feed(engine, X)
     labels = [r.label for r in live[9:]]
     changes = [k + 9 for k in range(1, len(labels)) if labels[k] != labels[k - 1]]
-    assert len(closed) == len(changes) >= 1
-    first = closed[0]
+    assert len(closed) == len(changes) == 1
+    first, last = closed[0], engine.end_segment()
     assert first.label == 'slow' and first.start == pytest.approx(1.0)
-    assert first.stamp == pytest.approx(1.0 + (changes[0] - 1) / RATE)
-    assert abs(changes[-1] - 45) <= 15              # it switched near the true boundary
-    last = engine.end_segment()
-    assert last.label == 'fast' and last.start == pytest.approx(1.0 + changes[-1] / RATE)
-    assert last.frames == len(X) - changes[-1]
+    assert last.label == 'fast' and last.stamp == pytest.approx(1.0 + (len(X) - 1) / RATE)
+    cut = round((last.start - 1.0) * RATE)
+    assert first.stamp == pytest.approx(1.0 + (cut - 1) / RATE)
+    assert first.frames + last.frames == len(X)
+    assert abs(cut - 45) <= 2 and cut < changes[0]    # near the true boundary, before the change
+    # the segment's scores are its own frames' mean predictive scores
+    whole = StreamRecognizer(lib, mode='continuous', min_duration_s=0.3, scale=0.03,
+                             switch=0.01, window_s=cut / RATE)
+    _, again = feed(whole, X[:cut])
+    np.testing.assert_allclose(first.scores, again[-1].scores, rtol=1e-9)
 
 
 def test_a_gap_restarts_the_filter(lib):
     rng = np.random.default_rng(5)
-    A, B = wave(0.5, 40, rng), wave(2.0, 30, rng)
+    A, B = wave(0.5, 40, rng), wave(2.0, 30, rng) + SHIFT['fast']
     engine = StreamRecognizer(lib, mode='continuous', min_duration_s=0.0, gap_s=0.5)
     feed(engine, A)
     closed, live = feed(engine, B, start=10.0)
@@ -94,7 +101,7 @@ def test_library_calibration_sets_the_parameters_and_the_threshold(lib):
     cal = Library(list(lib), records={'recognition': record})
     engine = StreamRecognizer(cal, mode='continuous', min_duration_s=0.0)
     assert engine.continuous == record['continuous'] and engine.threshold == 1e9
-    _, live = feed(engine, wave(2.0, 20, np.random.default_rng(6)))
+    _, live = feed(engine, wave(2.0, 20, np.random.default_rng(6)) + SHIFT['fast'])
     last = live[-1]
     assert last.label == 'unknown' and last.best == lib.labels[int(np.argmax(last.posterior))]
     assert last.best_score == last.scores[lib.labels.index(last.best)] < 1e9

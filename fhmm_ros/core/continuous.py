@@ -14,7 +14,14 @@ chains are contracted one by one, never building a joint matrix):
 
     alpha_t(c, s) = b_c(y_t, s) [(1 - rho) (A_c' alpha_{t-1}(c))(s) + (rho / C) entry_c(s)]
 
-(alpha_{t-1} normalised, so the switch term needs no sum). Numerics: log space throughout
+(alpha_{t-1} normalised, so the switch term needs no sum). Where the current run of a label
+began is filtered alongside (track_entry): m_t(c, s) = E[first frame of the run | c_t = c,
+s_t = s, y_1..t] follows the same two paths, the emission cancelling in the ratio:
+
+    m_t(c, s) pred_t(c, s) = (1 - rho) (A_c' (alpha_{t-1} m_{t-1})(c))(s) + (rho / C) entry_c(s) t
+
+and E[start of the run | c_t = c, y_1..t] = sum_s P(s_t = s | c_t = c, y_1..t) m_t(c, s).
+Numerics: log space throughout
 (logspace.py's exact per-output shifts), normalised every frame, so nothing underflows
 whatever the gap between models: exact for any dynamic range, no bound to carry.
 """
@@ -76,9 +83,11 @@ class ContinuousScorer:
     the class posterior. After it, ``log_predictive`` (C,) holds each class's predictive
     log-density of that frame, log p(y_t | c_t = c, y_1..t-1) + offset_c, and ``log_evidence``
     the whole model's log p(y_t | y_1..t-1). reset() restarts the filter from its prior.
+    track_entry=True also filters where each label's current run began (run_start()), at
+    the cost of one more transition step per frame.
     """
 
-    def __init__(self, models, switch=0.01, entry='start', offsets=None):
+    def __init__(self, models, switch=0.01, entry='start', offsets=None, track_entry=False):
         models = list(models)
         if not models:
             raise ValueError('models is empty: a continuous scorer needs at least one model')
@@ -100,11 +109,13 @@ class ContinuousScorer:
         self._log_switch = float(np.log(self.switch) - np.log(self.n_models))
         self._log_prior = -float(np.log(self.n_models))
         self._stay, self._switch_each = 1.0 - self.switch, self.switch / self.n_models
+        self.track_entry = bool(track_entry)
         self.reset()
 
     def reset(self):
         """Forget the stream: the next frame starts from (1 / C) entry_c."""
         self._alpha = None            # per group (G, K) log alpha, normalised over all groups
+        self._log_m = None            # per group (G, K) log m_t (frames counted from 1)
         self.frames = 0
         self.posterior = np.full(self.n_models, 1.0 / self.n_models)
         self.log_predictive = np.zeros(self.n_models)
@@ -113,15 +124,22 @@ class ContinuousScorer:
     def update(self, log_bs):
         """Add one frame given its per-model (K_m,) log-densities; return P(c_t | y_1..t)."""
         log_class = np.empty(self.n_models)
-        joint = []
-        with np.errstate(divide='ignore'):
+        joint, log_m = [], []
+        log_t = np.log(self.frames + 1.0)
+        with np.errstate(divide='ignore', invalid='ignore'):
             for k, (idx, g) in enumerate(self._groups):
                 log_b = np.stack([log_bs[i] for i in idx]) + self.offsets[idx, None]
                 if self._alpha is None:
                     pred = self._log_prior + g.log_entry
+                    if self.track_entry:
+                        log_m.append(np.zeros_like(pred))     # every run starts at frame 1
                 else:   # stay in c and move through A_c, or switch: rho / C, entered by entry_c
-                    pred = np.logaddexp(self._log_stay + g.log_step(self._alpha[k]),
-                                        self._log_switch + g.log_entry)
+                    switch = self._log_switch + g.log_entry
+                    pred = np.logaddexp(self._log_stay + g.log_step(self._alpha[k]), switch)
+                    if self.track_entry:
+                        carried = self._log_stay + g.log_step(self._alpha[k] + self._log_m[k])
+                        lm = np.logaddexp(carried, switch + log_t) - pred
+                        log_m.append(np.where(pred > -np.inf, lm, 0.0))   # unreachable: any
                 la = pred + log_b
                 log_class[idx] = _logsumexp(la, axis=1)
                 joint.append(la)
@@ -129,8 +147,27 @@ class ContinuousScorer:
             log_prior_class = np.log(self._stay * self.posterior + self._switch_each)
         norm = float(_logsumexp(log_class))
         self._alpha = [la - norm for la in joint]
+        self._log_m = log_m or None
         self.log_evidence = norm
         self.log_predictive = log_class - log_prior_class
         self.posterior = np.exp(log_class - norm)
         self.frames += 1
         return self.posterior
+
+    def run_start(self, c):
+        """
+        Return E[first frame of the current run | c_t = c, y_1..t], frames counted from 0.
+
+        Only with track_entry=True; 0 before any frame.
+        """
+        if not self.track_entry:
+            raise ValueError('run_start needs track_entry=True')
+        if self._alpha is None:
+            return 0.0
+        for k, (idx, _) in enumerate(self._groups):
+            where = np.flatnonzero(idx == c)
+            if where.size:
+                la, lm = self._alpha[k][where[0]], self._log_m[k][where[0]]
+                w = np.exp(la - _logsumexp(la))
+                return float(np.sum(w * np.exp(lm))) - 1.0
+        raise IndexError(f'class {c} out of range (0..{self.n_models - 1})')

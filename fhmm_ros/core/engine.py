@@ -23,10 +23,13 @@ frames); results come that much later.
 Mode 'continuous': one switching model over the library (core/continuous.py), a label that
 changes rarely with each model's own state chain beneath it, filtered from the start of the
 stream: current() is argmax P(label | everything so far), and push() returns a segment each
-time that label changes (cut where it changed). Its free parameters (switch hazard, emission
-scale, entry distribution) come from the library's calibration record, chosen on LOPO inner
-folds (fhmm_ros.experiments.lopo). Everything here is O(1) per sample: the models' filters
-are incremental, the resampler keeps one previous sample and the delay line is bounded.
+time that label changes, cut where the filter estimates the new label's run began
+(E[start of the run | label, stream so far], at most BACKDATE_S back): no delay. Its free
+parameters (switch hazard, emission scale, entry distribution) come from the library's
+calibration record, chosen on LOPO inner folds (fhmm_ros.experiments.lopo).
+
+Everything here is O(1) per sample: the models' filters are incremental, the resampler
+keeps one previous sample and the delay lines are bounded.
 """
 import collections
 from dataclasses import dataclass
@@ -43,6 +46,7 @@ RECORD = 'recognition'   # the library index record holding the calibration
 # Continuous mode without a calibration record: a switch every ~30 s of 30 Hz frames, an
 # emission scale of 0.03 (30 correlated frames weigh like one) and entry at the start states.
 CONTINUOUS_DEFAULTS = {'switch': 1e-3, 'scale': 0.03, 'entry': 'start'}
+BACKDATE_S = 2.0   # continuous mode: how far back a label change may cut its segment
 
 
 class Rejected(ValueError):
@@ -167,8 +171,9 @@ class StreamRecognizer:
                 raise ValueError(f'scale must be positive, got {self.scale!r}')
             self._continuous = ContinuousScorer(models, self.continuous['switch'],
                                                 self.continuous['entry'],
-                                                self.scale * self.offsets)
+                                                self.scale * self.offsets, track_entry=True)
             self.window = window
+            self.backdate = max(1, int(round(BACKDATE_S * self.rate)))
         if self.boundaries == 'labels':
             self._labeller = BankScorer(models, window=window, n_filters=n_filters)
             self.hold = max(1, int(round(hold_s * self.rate)))
@@ -195,6 +200,7 @@ class StreamRecognizer:
         if self._continuous is not None:
             self._continuous.reset()
             self._recent = np.zeros((self.window, len(self.labels)))   # ring of predictives
+            self._history = np.zeros((2, self.backdate, len(self.labels)))  # and posteriors
             self._segment_sums = None     # (sum of predictives, sum of posteriors) of a segment
             self._label = None            # the current continuous label (index)
             self._cut = None              # a segment closed by a label change, for push()
@@ -360,23 +366,31 @@ class StreamRecognizer:
 
     # -- continuous mode ---------------------------------------------------------------------
     def _continuous_frame(self, frame):
-        """Filter one grid frame; a change of the label closes the segment before it."""
+        """Filter one grid frame; a change of label cuts the segment where the new run began."""
         log_bs = [self.scale * b for b in self._bank.log_densities(frame)]
         posterior = self._continuous.update(log_bs)
         predictive = self._continuous.log_predictive / self.scale       # includes offsets
         self._recent[self._k % self.window] = predictive
-        label = int(np.argmax(posterior))
-        if self._label is not None and label != self._label:
-            cut = self._segment_result(self._k)
-            if cut is not None and self._cut is None:   # push() returns one segment per sample
-                self._cut = cut
-            self._first, self._segment_sums = self._k, None
-        self._label = label
+        row = self._k % self.backdate
+        self._history[0][row], self._history[1][row] = predictive, posterior
         if self._segment_sums is None:
             self._segment_sums = [predictive.copy(), posterior.copy()]
         else:
             self._segment_sums[0] += predictive
             self._segment_sums[1] += posterior
+        label = int(np.argmax(posterior))
+        if self._label is not None and label != self._label:
+            # The filter's estimate of where the new label's run began, at most backdate back.
+            begun = int(round(self._continuous.run_start(label)))
+            cut = min(max(begun, self._first + 1, self._k - self.backdate + 1), self._k)
+            rows = np.arange(cut, self._k + 1) % self.backdate
+            moved = [self._history[0][rows].sum(axis=0), self._history[1][rows].sum(axis=0)]
+            self._segment_sums = [a - b for a, b in zip(self._segment_sums, moved)]
+            closed = self._segment_result(cut)
+            if closed is not None and self._cut is None:   # push() returns one per sample
+                self._cut = closed
+            self._first, self._segment_sums = cut, moved
+        self._label = label
 
     def _recognition(self, scores, posterior, frames, stamp, start, best):
         label = self.labels[best] if scores[best] >= self.threshold else UNKNOWN
