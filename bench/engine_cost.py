@@ -6,12 +6,16 @@ process, on the same library and stream: window mode (a result every frame, as
 publish_rate_hz:=0), segment mode with gap boundaries and, for this engine only, segment mode
 with label boundaries (window labeller + segment scorer) and continuous mode (the switching
 filter, a result every frame), the last column its ratio to this engine's window mode on
-the same library (the continuous mode's target: <= 1.5x). --models LIB times another library
+the same library (the continuous mode's target: <= 1.5x). Each library's cases are timed
+round-robin --repeat times and each keeps its fastest run (the least disturbed by other
+load on the machine). --models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Prints µs per frame and the ratio.
-Usage: python bench/engine_cost.py [--frames 1500] [--baseline 694d9ea] [--models DIR ...]
+Usage: python bench/engine_cost.py [--frames 1500] [--repeat 3] [--baseline 694d9ea]
+[--models DIR ...]
 """
 import argparse
 import importlib.util
+import math
 import pathlib
 import subprocess
 import sys
@@ -62,6 +66,7 @@ def main(argv=None):
     """Print the table; return 0."""
     p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     p.add_argument('--frames', type=int, default=1500)
+    p.add_argument('--repeat', type=int, default=3, help='timed runs per case (the fastest kept)')
     p.add_argument('--baseline', default='694d9ea', help='git ref of the baseline engine')
     p.add_argument('--models', nargs='*', default=[], help='more library folders to time')
     args = p.parse_args(argv)
@@ -86,11 +91,14 @@ def main(argv=None):
                  (f'segment, labels ({w:g} s)', {'mode': 'segment', 'window_s': w,
                                                  'boundaries': 'labels'}, False),
                  ('continuous', {'mode': 'continuous', 'window_s': w}, True)]
-        here = None
-        for label, kwargs, window in cases:
-            us = per_frame(lambda: current.StreamRecognizer(lib, **kwargs), X, lib.rate_hz,
-                           window) * 1e6
-            here = us if here is None else here      # the first case: window mode
+        best = {label: math.inf for label, _, _ in cases}
+        for _ in range(max(1, args.repeat)):
+            for label, kwargs, window in cases:
+                best[label] = min(best[label], per_frame(
+                    lambda: current.StreamRecognizer(lib, **kwargs), X, lib.rate_hz,
+                    window) * 1e6)
+        here = best[cases[0][0]]                     # the first case: window mode
+        for label, us in best.items():
             print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x '
                   f'{us / here:14.2f}x')
         if folder is None:

@@ -44,12 +44,13 @@ def big_hmm(models, switch, entry):
     return start, trans, at
 
 
-def brute_filter(models, X, switch, entry, offsets):
+def brute_filter(models, X, switch, entry, offsets, scale=1.0):
     """Class posteriors, class predictives and evidence per frame, log-space brute force."""
     start, trans, at = big_hmm(models, switch, entry)
     with np.errstate(divide='ignore'):
         log_start, log_trans = np.log(start), np.log(trans)
-    log_b = np.concatenate([m.log_emissions(X) + o for m, o in zip(models, offsets)], axis=1)
+    log_b = scale * np.concatenate([m.log_emissions(X) + o for m, o in zip(models, offsets)],
+                                   axis=1)
     out, la = [], None
     for t in range(len(X)):
         pred = log_start if la is None else logsumexp(la[:, None] + log_trans, axis=0)
@@ -63,13 +64,14 @@ def brute_filter(models, X, switch, entry, offsets):
     return out
 
 
-@pytest.mark.parametrize('switch,entry', [(0.05, 'start'), (0.2, 'uniform'), (1e-4, 0.3)])
-def test_class_posteriors_equal_the_big_hmm_forward_filter(models, switch, entry):
+@pytest.mark.parametrize('switch,entry,scale', [(0.05, 'start', 1.0), (0.2, 'uniform', 0.3),
+                                                (1e-4, 0.3, 0.05)])
+def test_class_posteriors_equal_the_big_hmm_forward_filter(models, switch, entry, scale):
     rng = np.random.default_rng(7)
     X = rng.normal(size=(25, 2)) * 1.5
     offsets = np.array([0.0, 0.4, -0.3])
-    expected = brute_filter(models, X, switch, entry, offsets)
-    scorer = ContinuousScorer(models, switch, entry, offsets)
+    expected = brute_filter(models, X, switch, entry, offsets, scale)
+    scorer = ContinuousScorer(models, switch, entry, offsets, scale)
     bank = BankScorer(models)
     for y, (post, predictive, evidence) in zip(X, expected):
         got = scorer.update(bank.log_densities(y))
@@ -78,12 +80,12 @@ def test_class_posteriors_equal_the_big_hmm_forward_filter(models, switch, entry
         assert scorer.log_evidence == pytest.approx(evidence, abs=1e-9)
 
 
-def brute_run_starts(models, X, switch, entry):
+def brute_run_starts(models, X, switch, entry, scale):
     """E[first frame of the run | c_t = c, y_1..t] from states augmented with that frame."""
     start, trans, at = big_hmm(models, switch, entry)
     K, C = len(start), len(models)
     stay = trans - switch * start[None, :]             # the no-switch part, block diagonal
-    log_b = np.concatenate([m.log_emissions(X) for m in models], axis=1)
+    log_b = scale * np.concatenate([m.log_emissions(X) for m in models], axis=1)
     with np.errstate(divide='ignore'):
         log_start, log_stay = np.log(start), np.log(stay)
     la = np.full((len(X), K), -np.inf)                  # la[e, state]: the run began at e
@@ -103,13 +105,13 @@ def brute_run_starts(models, X, switch, entry):
     return out
 
 
-@pytest.mark.parametrize('switch,entry', [(0.1, 'start'), (0.01, 'uniform')])
-def test_run_starts_equal_the_augmented_brute_filter(models, switch, entry):
+@pytest.mark.parametrize('switch,entry,scale', [(0.1, 'start', 1.0), (0.01, 'uniform', 0.2)])
+def test_run_starts_equal_the_augmented_brute_filter(models, switch, entry, scale):
     rng = np.random.default_rng(11)
     X = rng.normal(size=(14, 2)) * 1.2
-    expected = brute_run_starts(models, X, switch, entry)
-    scorer = ContinuousScorer(models, switch, entry, track_entry=True)
-    plain = ContinuousScorer(models, switch, entry)
+    expected = brute_run_starts(models, X, switch, entry, scale)
+    scorer = ContinuousScorer(models, switch, entry, scale=scale, track_entry=True)
+    plain = ContinuousScorer(models, switch, entry, scale=scale)
     for y, starts in zip(X, expected):
         log_bs = [frame_log_densities(m, y) for m in models]
         np.testing.assert_array_equal(scorer.update(log_bs), plain.update(log_bs))
@@ -164,5 +166,7 @@ def test_bad_parameters_are_refused_with_their_name(models):
         ContinuousScorer(models, 0.1, 1.5)
     with pytest.raises(ValueError, match='offsets'):
         ContinuousScorer(models, 0.1, 'start', [0.0])
+    with pytest.raises(ValueError, match='scale'):
+        ContinuousScorer(models, 0.1, 'start', scale=0.0)
     with pytest.raises(ValueError, match='empty'):
         ContinuousScorer([], 0.1)

@@ -44,11 +44,11 @@ def test_results_are_the_switching_filter_on_scaled_emissions(lib):
     engine = StreamRecognizer(lib, mode='continuous', window_s=0.5, min_duration_s=0.0,
                               switch=0.01, scale=0.2, entry='uniform')
     models = [m.model for m in lib]
-    oracle = ContinuousScorer(models, 0.01, 'uniform')
+    oracle = ContinuousScorer(models, 0.01, 'uniform', scale=0.2)
     _, live = feed(engine, X)
     recent = []
     for y, result in zip(X, live):
-        post = oracle.update([0.2 * frame_log_densities(m, y) for m in models])
+        post = oracle.update([frame_log_densities(m, y) for m in models])
         recent = (recent + [oracle.log_predictive / 0.2])[-15:]
         np.testing.assert_allclose(result.posterior, post, rtol=0, atol=1e-12)
         np.testing.assert_allclose(result.scores, np.mean(recent, axis=0), rtol=1e-10)

@@ -7,7 +7,7 @@ the recognizer's engine).
 import math
 
 from fhmm_ros.core import GaussianHMM
-from fhmm_ros.core.engine import RECORD, StreamRecognizer
+from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, RECORD, StreamRecognizer
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library import add_models, Library, load_library, MotionModel
 import numpy as np
@@ -136,6 +136,27 @@ def test_unseen_performer_figures_beat_what_the_old_default_gives(fold):
 
 
 @pytest.mark.slow
+def test_continuous_mode_cuts_an_unseen_performers_stream_where_takes_change(fold):
+    """Label-change cuts of the switching filter beat today's segment mode (labels) cuts."""
+    lib, test = fold['lib'], fold['test']
+    zero = np.zeros(len(lib))
+    cont = lopo.run_stream(lib, test, 'continuous', zero, -math.inf, 1.0,
+                           **CONTINUOUS_DEFAULTS)
+    seg = lopo.segment_figures(lopo.run_stream(lib, test, 'segment', zero, -math.inf, 1.0,
+                                               lag_s=0.25))
+    c = lopo.segment_figures(cont)
+    results = lopo.window_figures(cont)
+    print(f'\nLOPO dg, {SMALL.name} x{SMALL.iterations}, continuous: results '
+          f'{results["accuracy"]:.1%}, segments {c["segment_accuracy"]:.1%} (segment mode '
+          f'{seg["segment_accuracy"]:.1%}), boundary median {c["boundary_error_median_s"]:.2f} s '
+          f'(segment mode {seg["boundary_error_median_s"]:.2f} s)')
+    assert c['boundary_error_median_s'] <= 0.15 < seg['boundary_error_median_s']
+    assert c['segment_accuracy'] >= 0.65 > seg['segment_accuracy']
+    assert results['accuracy'] >= 0.65
+    assert c['segments'] >= 0.75 * c['true_boundaries']       # it does cut the stream
+
+
+@pytest.mark.slow
 def test_the_calibration_record_reaches_the_engine(fold, tmp_path):
     lib = fold['lib']
     folder = tmp_path / 'lib'
@@ -207,6 +228,16 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold,
     assert [m.label for m in back] == [m.label for m in lib]      # models untouched
     engine = StreamRecognizer(back, mode='window', window_s=1.0)
     assert engine.threshold == record['threshold']['window'] > -math.inf
+    cont = StreamRecognizer(back, mode='continuous', window_s=1.0)   # chosen on held-out folds
+    assert cont.continuous == record['continuous'] and set(record['continuous']) == {
+        'switch', 'scale', 'entry'}
+    assert cont.threshold == record['threshold']['continuous'] > -math.inf
+    for p, f in report['folds'].items():
+        r = f['results'][f['nested_choice']]
+        assert 0 <= r['continuous']['right'] <= r['continuous']['results']
+        assert r['continuous']['results'] == r['window']['results']   # the same schedule
+        assert r['continuous_parameters']['switch'] in lopo.CONTINUOUS_GRID['switch']
+    assert 'continuous' in text
     with pytest.raises(ValueError, match='not the calibrated'):   # other settings
         lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')

@@ -5,12 +5,14 @@ A label chain c_t over the C models of a bank switches rarely; under each label 
 model's (product) state chain runs. Together they are one HMM over (c, s) pairs:
 
     P(c, s | c', s') = (1 - rho) [c = c'] A_c(s', s) + rho (1 / C) entry_c(s),
-    P(c_1, s_1) = (1 / C) entry_c(s),        emission b_c(y, s) exp(offset_c),
+    P(c_1, s_1) = (1 / C) entry_c(s),        emission [b_c(y, s) exp(offset_c)]^kappa,
 
 rho the per-frame switch hazard, entry_c where a model is entered (its start distribution:
-motions start at their start; 'uniform' per chain; or a mix of both). Its forward filter gives
-P(c_t | y_1..t) online at O(sum_c K_c) per frame (each model's transitions stay factorised:
-chains are contracted one by one, never building a joint matrix):
+motions start at their start; 'uniform' per chain; or a mix of both), kappa the emission
+scale: the models treat 30 Hz frames as independent, so their log-likelihood differences
+grow far faster than the evidence does; kappa < 1 weighs them against the switch prior.
+Its forward filter gives P(c_t | y_1..t) online at O(sum_c K_c) per frame (each model's
+transitions stay factorised: chains are contracted one by one, no joint matrix is built):
 
     alpha_t(c, s) = b_c(y_t, s) [(1 - rho) (A_c' alpha_{t-1}(c))(s) + (rho / C) entry_c(s)]
 
@@ -18,12 +20,13 @@ chains are contracted one by one, never building a joint matrix):
 began is filtered alongside (track_entry): m_t(c, s) = E[first frame of the run | c_t = c,
 s_t = s, y_1..t] follows the same two paths, the emission cancelling in the ratio:
 
-    m_t(c, s) pred_t(c, s) = (1 - rho) (A_c' (alpha_{t-1} m_{t-1})(c))(s) + (rho / C) entry_c(s) t
+    m_t(c, s) pred_t(c, s) = (1 - rho) (A_c' (alpha_{t-1} m_{t-1})(c))(s)
+                             + (rho / C) entry_c(s) t
 
 and E[start of the run | c_t = c, y_1..t] = sum_s P(s_t = s | c_t = c, y_1..t) m_t(c, s).
-Numerics: log space throughout
-(logspace.py's exact per-output shifts), normalised every frame, so nothing underflows
-whatever the gap between models: exact for any dynamic range, no bound to carry.
+Numerics: log space throughout (logspace.py's exact per-output shifts), normalised every
+frame, so nothing underflows whatever the gap between models: exact for any dynamic range,
+no bound to carry.
 """
 from fhmm_ros.core import logspace
 from fhmm_ros.core.bank import GroupLogTransitions
@@ -32,12 +35,10 @@ import numpy as np
 ENTRIES = ('start', 'uniform')
 
 
-def _logsumexp(x, axis=-1):
-    """Return log sum exp(x) along axis, shifted by its maximum (-inf when every x is)."""
-    top = np.max(x, axis=axis, keepdims=True)
-    top = np.maximum(top, -1e300)     # all -inf: exp(-inf - finite) = 0, the result -inf
-    out = np.log(np.sum(np.exp(x - top), axis=axis, keepdims=True)) + top
-    return np.squeeze(out, axis=axis)
+def _logsumexp(x):
+    """Return log sum exp(x) over the last axis, shifted by its maximum (a finite one)."""
+    top = x.max(axis=-1)
+    return np.log(np.exp(x - top[..., None]).sum(axis=-1)) + top
 
 
 def entry_distribution(model, entry):
@@ -67,12 +68,12 @@ class _Group:
                                    for m in models])                      # (G, K)
 
     def log_step(self, la):
-        """Return log (A_c' alpha(c)) for (G, K) log vectors, chain by chain."""
-        G = la.shape[0]
-        x = la[:, None]
+        """Return log (A_c' x(c)) for (G, B, K) log vectors, chain by chain."""
+        G, B = la.shape[:2]
+        x = la
         for n, t in zip(self.sizes, self.log_trans):
-            x = t.contract_group(x.reshape(G, 1, n, -1)).transpose(0, 1, 3, 2)
-        return x.reshape(G, -1)
+            x = t.contract_group(x.reshape(G, B, n, -1)).transpose(0, 1, 3, 2)
+        return x.reshape(G, B, -1)
 
 
 class ContinuousScorer:
@@ -81,13 +82,15 @@ class ContinuousScorer:
 
     update() takes one frame's per-model log-densities (BankScorer.log_densities) and returns
     the class posterior. After it, ``log_predictive`` (C,) holds each class's predictive
-    log-density of that frame, log p(y_t | c_t = c, y_1..t-1) + offset_c, and ``log_evidence``
-    the whole model's log p(y_t | y_1..t-1). reset() restarts the filter from its prior.
-    track_entry=True also filters where each label's current run began (run_start()), at
-    the cost of one more transition step per frame.
+    log-density of that frame under the scaled emissions, log p(y_t | c_t = c, y_1..t-1), and
+    ``log_evidence`` the whole model's log p(y_t | y_1..t-1) (both unnormalised when
+    scale != 1: [b exp(offset)]^scale is not a density). reset() restarts the filter from
+    its prior. track_entry=True also filters where each label's current run began
+    (run_start()), at the cost of one more transition step per frame.
     """
 
-    def __init__(self, models, switch=0.01, entry='start', offsets=None, track_entry=False):
+    def __init__(self, models, switch=0.01, entry='start', offsets=None, scale=1.0,
+                 track_entry=False):
         models = list(models)
         if not models:
             raise ValueError('models is empty: a continuous scorer needs at least one model')
@@ -95,6 +98,9 @@ class ContinuousScorer:
             raise ValueError(f'switch (per-frame switch probability) must lie in (0, 1), '
                              f'got {switch!r}')
         self.switch = float(switch)
+        self.scale = float(scale)
+        if not self.scale > 0:
+            raise ValueError(f'scale (emission scale) must be positive, got {scale!r}')
         self.n_models = len(models)
         self.offsets = (np.zeros(self.n_models) if offsets is None
                         else np.asarray(offsets, dtype=float))
@@ -105,6 +111,7 @@ class ContinuousScorer:
             keys.setdefault(tuple(len(p) for p in m.chain_parameters()[0]), []).append(i)
         self._groups = [(np.array(idx), _Group([models[i] for i in idx], entry))
                         for idx in keys.values()]
+        self._scaled_offsets = [self.scale * self.offsets[idx, None] for idx, _ in self._groups]
         self._log_stay = float(np.log1p(-self.switch))
         self._log_switch = float(np.log(self.switch) - np.log(self.n_models))
         self._log_prior = -float(np.log(self.n_models))
@@ -128,20 +135,23 @@ class ContinuousScorer:
         log_t = np.log(self.frames + 1.0)
         with np.errstate(divide='ignore', invalid='ignore'):
             for k, (idx, g) in enumerate(self._groups):
-                log_b = np.stack([log_bs[i] for i in idx]) + self.offsets[idx, None]
+                log_b = self.scale * np.array([log_bs[i] for i in idx]) + self._scaled_offsets[k]
                 if self._alpha is None:
                     pred = self._log_prior + g.log_entry
                     if self.track_entry:
                         log_m.append(np.zeros_like(pred))     # every run starts at frame 1
                 else:   # stay in c and move through A_c, or switch: rho / C, entered by entry_c
                     switch = self._log_switch + g.log_entry
-                    pred = np.logaddexp(self._log_stay + g.log_step(self._alpha[k]), switch)
+                    la = self._alpha[k][:, None]
+                    if self.track_entry:     # alpha and alpha * m in one batched step
+                        la = np.concatenate([la, la + self._log_m[k][:, None]], axis=1)
+                    stepped = self._log_stay + g.log_step(la)
+                    pred = np.logaddexp(stepped[:, 0], switch)
                     if self.track_entry:
-                        carried = self._log_stay + g.log_step(self._alpha[k] + self._log_m[k])
-                        lm = np.logaddexp(carried, switch + log_t) - pred
+                        lm = np.logaddexp(stepped[:, 1], switch + log_t) - pred
                         log_m.append(np.where(pred > -np.inf, lm, 0.0))   # unreachable: any
                 la = pred + log_b
-                log_class[idx] = _logsumexp(la, axis=1)
+                log_class[idx] = _logsumexp(la)     # finite: every entry_c has support
                 joint.append(la)
             # P(c_t = c | y_1..t-1): A_c's rows and entry_c sum to 1, so no sum over states.
             log_prior_class = np.log(self._stay * self.posterior + self._switch_each)

@@ -170,8 +170,8 @@ class StreamRecognizer:
             if not self.scale > 0:
                 raise ValueError(f'scale must be positive, got {self.scale!r}')
             self._continuous = ContinuousScorer(models, self.continuous['switch'],
-                                                self.continuous['entry'],
-                                                self.scale * self.offsets, track_entry=True)
+                                                self.continuous['entry'], self.offsets,
+                                                self.scale, track_entry=True)
             self.window = window
             self.backdate = max(1, int(round(BACKDATE_S * self.rate)))
         if self.boundaries == 'labels':
@@ -367,8 +367,7 @@ class StreamRecognizer:
     # -- continuous mode ---------------------------------------------------------------------
     def _continuous_frame(self, frame):
         """Filter one grid frame; a change of label cuts the segment where the new run began."""
-        log_bs = [self.scale * b for b in self._bank.log_densities(frame)]
-        posterior = self._continuous.update(log_bs)
+        posterior = self._continuous.update(self._bank.log_densities(frame))
         predictive = self._continuous.log_predictive / self.scale       # includes offsets
         self._recent[self._k % self.window] = predictive
         row = self._k % self.backdate
