@@ -1,11 +1,13 @@
 """The engine's continuous mode: the switching filter on the frame grid, cut where it changes."""
 from fhmm_ros.core import FactorialHMM
 from fhmm_ros.core.continuous import ContinuousScorer
-from fhmm_ros.core.engine import StreamRecognizer
+from fhmm_ros.core.engine import Rejected, StreamRecognizer
 from fhmm_ros.core.online import frame_log_densities
 from fhmm_ros.library import Library, MotionModel
+from hypothesis import given
 import numpy as np
 import pytest
+from test_fuzz_engine import CLEAN, FUZZ, GAP_S, LIB as SHIPPED, stamp_streams
 
 RATE = 30.0
 JOINTS = ('a', 'b', 'c')
@@ -26,6 +28,11 @@ def lib():
         model = FactorialHMM(n_chains=2, n_states=4, n_iter=10, random_state=0).fit(X)
         models.append(MotionModel(label, model, JOINTS, RATE))
     return Library(models)
+
+
+def fuzz_engine(library):
+    return StreamRecognizer(library, mode='continuous', window_s=1.0, gap_s=GAP_S,
+                            min_duration_s=0.2)
 
 
 def feed(engine, X, start=1.0):
@@ -111,3 +118,43 @@ def test_library_calibration_sets_the_parameters_and_the_threshold(lib):
         StreamRecognizer(lib, mode='continuous', scale=0.0)
     with pytest.raises(ValueError, match='switch'):
         StreamRecognizer(lib, mode='continuous', switch=1.0)
+
+
+@FUZZ
+@given(stream=stamp_streams)
+def test_fuzzed_stamps_are_refused_and_recovered_from_as_in_the_other_modes(stream):
+    start, step_list = stream
+    shipped = SHIPPED
+    eng = fuzz_engine(shipped)
+    window = int(round(1.0 * shipped.rate_hz))
+    last = None
+    stamp = start
+    for k, step in enumerate(step_list):
+        stamp = stamp + step if k else stamp
+        refused = last is not None and not stamp > last and last - stamp <= GAP_S
+        scored = eng.frames_scored
+        try:
+            closed = eng.push(stamp, CLEAN[k % len(CLEAN)])
+        except Rejected as exc:
+            assert refused and exc.reason == 'stamp_not_increasing'
+            continue
+        assert not refused
+        if closed is not None:
+            assert closed.frames >= eng.min_frames and np.all(np.isfinite(closed.scores))
+        assert eng.frames_scored - scored <= GAP_S * shipped.rate_hz + 1, 'bounded work'
+        result = eng.current()
+        if result is not None:
+            assert result.stamp == stamp and 1 <= result.frames <= window
+            assert np.all(np.isfinite(result.scores))
+            assert result.posterior.sum() == pytest.approx(1.0)
+        last = stamp
+    far = last - 1e6 if last > 0 else last + 1e6     # far away: the stream starts over
+    fresh = fuzz_engine(shipped)
+    for k, y in enumerate(CLEAN):
+        a, b = eng.push(far + k / shipped.rate_hz, y), fresh.push(far + k / shipped.rate_hz, y)
+        assert (a is None) == (b is None)
+        ra, rb = eng.current(), fresh.current()
+        assert (ra is None) == (rb is None)
+        if ra is not None:
+            assert ra.label == rb.label and ra.frames == rb.frames
+            np.testing.assert_array_equal(ra.posterior, rb.posterior)
