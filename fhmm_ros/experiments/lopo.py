@@ -454,12 +454,14 @@ def leave_class_out(lib, test, offsets, calib, window_s=2.0, seed=0):
     """
     Motions outside the library: drop each class's model, present that class's takes.
 
-    Returns counts of takes (segment threshold) and window results (window threshold,
-    from 1 s into each take, the class's takes streamed alone) that got a label anyway.
+    Returns counts of takes (segment threshold), window results (window threshold, from 1 s
+    into each take, the class's takes streamed alone) and continuous results (its threshold,
+    the same schedule) that got a label anyway.
     """
     from fhmm_ros.library import Library
     thr = calib['threshold']
-    take_scores_out, window_scores_out = [], []
+    params = calib.get('continuous') or CONTINUOUS_DEFAULTS
+    take_scores_out, window_scores_out, continuous_out = [], [], []
     for m, label in enumerate(lib.labels):
         keep = [i for i in range(len(lib)) if i != m]
         sub = Library([lib.models[i] for i in keep])
@@ -470,10 +472,16 @@ def leave_class_out(lib, test, offsets, calib, window_s=2.0, seed=0):
         take_scores_out.extend(map(float, s.max(axis=1)))
         stream = run_stream(sub, outside, 'window', offsets[keep], -math.inf, window_s, seed)
         window_scores_out.extend(score for _, _, score in counted_results(stream))
+        stream = run_stream(sub, outside, 'continuous', offsets[keep], -math.inf, window_s,
+                            seed, **params)
+        continuous_out.extend(score for _, _, score in counted_results(stream))
     return {'takes': len(take_scores_out),
             'takes_labelled': int(np.sum(np.array(take_scores_out) >= thr['segment'])),
             'window_results': len(window_scores_out),
             'window_labelled': int(np.sum(np.array(window_scores_out) >= thr['window'])),
+            'continuous_results': len(continuous_out),
+            'continuous_labelled': int(np.sum(np.array(continuous_out) >= thr.get(
+                'continuous', -math.inf))),
             'take_scores': take_scores_out, 'window_scores': window_scores_out}
 
 
@@ -657,11 +665,18 @@ def continuous_summary(results):
         return {k: math.nan for k in ('continuous_accuracy', 'continuous_accuracy_thresholded',
                                       'continuous_segment_accuracy',
                                       'continuous_segment_take_accuracy',
-                                      'continuous_boundary_error_median_s')} | {
+                                      'continuous_boundary_error_median_s',
+                                      'continuous_false_unknown', 'continuous_false_label')} | {
             'continuous_segments': 0}
     n = sum(r['continuous']['results'] for r in results)
     seg = [r['continuous_segment'] for r in results]
+    lco = [r['leave_class_out'] for r in results if 'continuous_results' in r.get(
+        'leave_class_out', {})]
     return {
+        'continuous_false_unknown': sum(r['continuous_thresholded']['unknown']
+                                        for r in results) / max(n, 1),
+        'continuous_false_label': sum(x['continuous_labelled'] for x in lco) / max(
+            sum(x['continuous_results'] for x in lco), 1) if lco else math.nan,
         'continuous_accuracy': sum(r['continuous']['right'] for r in results) / max(n, 1),
         'continuous_accuracy_thresholded': sum(r['continuous_thresholded']['right']
                                                for r in results) / max(n, 1),
@@ -729,4 +744,8 @@ def markdown(report):
         lines.append('Continuous parameters (inner folds): ' + '; '.join(
             f'{p}: switch {c["switch"]:g}, scale {c["scale"]:g}, entry {c["entry"]}'
             for p, c in zip(report['folds'], picks)))
+        v = s['nested']
+        lines.append(f'Continuous unknown (nested): false unknown '
+                     f"{pct(v['continuous_false_unknown'])} of library results, false label "
+                     f"{pct(v['continuous_false_label'])} of results on a left-out class.")
     return '\n'.join(lines) + '\n'
