@@ -74,8 +74,9 @@ def test_a_label_change_cuts_the_segment_where_the_new_run_began(lib):
     changes = [k + 9 for k in range(1, len(labels)) if labels[k] != labels[k - 1]]
     assert len(closed) == len(changes) == 1
     first, last = closed[0], engine.end_segment()
-    assert first.label == 'slow' and first.start == pytest.approx(1.0)
-    assert last.label == 'fast' and last.stamp == pytest.approx(1.0 + (len(X) - 1) / RATE)
+    assert first.label == first.best == 'slow' and first.start == pytest.approx(1.0)
+    assert first.best_score == first.scores[lib.labels.index('slow')]
+    assert last.label == last.best == 'fast' and last.stamp == pytest.approx(1.0 + (len(X) - 1) / RATE)
     cut = round((last.start - 1.0) * RATE)
     assert first.stamp == pytest.approx(1.0 + (cut - 1) / RATE)
     assert first.frames + last.frames == len(X)

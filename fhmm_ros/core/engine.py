@@ -69,13 +69,13 @@ class Recognition:
     stamp: float                   # seconds, of the last sample used
     scores: np.ndarray = None      # (n_models,) calibrated: log P / frames + offsets
     start: float = None            # seconds, of the first frame scored
-    by_posterior: bool = False     # the label is argmax posterior (continuous), not of scores
+    winner: int = None             # the winning model when it is not argmax scores (continuous)
 
     @property
     def best(self):
         """Return the winning label, whatever the threshold."""
         values = self.log_likelihoods if self.scores is None else self.scores
-        return self.labels[int(np.argmax(self.posterior if self.by_posterior else values))]
+        return self.labels[int(np.argmax(values)) if self.winner is None else self.winner]
 
     @property
     def best_score(self):
@@ -131,8 +131,9 @@ class StreamRecognizer:
     the label its argmax ("unknown" if that label's score is below the threshold);
     log_likelihoods holds, per model, the mean over the last window_s of its predictive
     log-density per frame, (1 / scale) log E[b(y_t)^scale | label_t = model, the past], and
-    scores those plus the offsets. A closed segment holds the same means over its frames and
-    its mean posterior. switch, scale, entry: None takes the library's (continuous_settings).
+    scores those plus the offsets; winner is the argmax of the posterior. A closed segment
+    holds the same means over its frames, its mean posterior, and as winner the label it was
+    cut for. switch, scale, entry: None takes the library's (continuous_settings).
     """
 
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
@@ -394,7 +395,7 @@ class StreamRecognizer:
     def _recognition(self, scores, posterior, frames, stamp, start, best):
         label = self.labels[best] if scores[best] >= self.threshold else UNKNOWN
         return Recognition(self.labels, scores - self.offsets, posterior, int(frames), label,
-                           float(stamp), scores, float(start), by_posterior=True)
+                           float(stamp), scores, float(start), winner=int(best))
 
     def _continuous_result(self):
         """Return the running result: the filter's posterior, scores over the last window."""
