@@ -76,7 +76,8 @@ def test_a_label_change_cuts_the_segment_where_the_new_run_began(lib):
     first, last = closed[0], engine.end_segment()
     assert first.label == first.best == 'slow' and first.start == pytest.approx(1.0)
     assert first.best_score == first.scores[lib.labels.index('slow')]
-    assert last.label == last.best == 'fast' and last.stamp == pytest.approx(1.0 + (len(X) - 1) / RATE)
+    assert last.label == last.best == 'fast'
+    assert last.stamp == pytest.approx(1.0 + (len(X) - 1) / RATE)
     cut = round((last.start - 1.0) * RATE)
     assert first.stamp == pytest.approx(1.0 + (cut - 1) / RATE)
     assert first.frames + last.frames == len(X)
