@@ -7,15 +7,15 @@ publish_rate_hz:=0), segment mode with gap boundaries and, for this engine only,
 with label boundaries (window labeller + segment scorer) and continuous mode (the switching
 filter, a result every frame), the last column its ratio to this engine's window mode on
 the same library (the continuous mode's target: <= 1.5x). Each library's cases are timed
-round-robin --repeat times and each keeps its fastest run (the least disturbed by other
-load on the machine). --models LIB times another library
+round-robin --repeat times: µs/frame is each case's fastest run (the least disturbed by other
+load on the machine), the last column the median over rounds of its time / window mode's time
+in the same round. --models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Prints µs per frame and the ratio.
 Usage: python bench/engine_cost.py [--frames 1500] [--repeat 3] [--baseline 694d9ea]
 [--models DIR ...]
 """
 import argparse
 import importlib.util
-import math
 import pathlib
 import subprocess
 import sys
@@ -91,16 +91,16 @@ def main(argv=None):
                  (f'segment, labels ({w:g} s)', {'mode': 'segment', 'window_s': w,
                                                  'boundaries': 'labels'}, False),
                  ('continuous', {'mode': 'continuous', 'window_s': w}, True)]
-        best = {label: math.inf for label, _, _ in cases}
+        runs = {label: [] for label, _, _ in cases}
         for _ in range(max(1, args.repeat)):
             for label, kwargs, window in cases:
-                best[label] = min(best[label], per_frame(
-                    lambda: current.StreamRecognizer(lib, **kwargs), X, lib.rate_hz,
-                    window) * 1e6)
-        here = best[cases[0][0]]                     # the first case: window mode
-        for label, us in best.items():
-            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x '
-                  f'{us / here:14.2f}x')
+                runs[label].append(per_frame(lambda: current.StreamRecognizer(lib, **kwargs),
+                                             X, lib.rate_hz, window) * 1e6)
+        here = np.array(runs[cases[0][0]])           # the first case: window mode
+        for label, times in runs.items():
+            us = min(times)
+            ratio = float(np.median(np.array(times) / here))
+            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x {ratio:14.2f}x')
         if folder is None:
             seg = per_frame(lambda: old.StreamRecognizer(lib, mode='segment'), X, lib.rate_hz,
                             False) * 1e6

@@ -219,8 +219,14 @@ class BankScorer:
         return out, int(self._frames[0])
 
     def log_densities(self, y):
-        """Return one frame's log-densities per model: a list of (K_m,) arrays, bank order."""
+        """
+        Return one frame's log-densities per model: a list of (K_m,) arrays, bank order.
+
+        When every model has the same joint state count (one group), one (n_models, K) array.
+        """
         y = np.asarray(y, dtype=float)
+        if len(self._groups) == 1 and self._groups[0][0] == list(range(len(self.models))):
+            return self._groups[0][1].log_densities(y)
         out = [None] * len(self.models)
         for idx, g in self._groups:
             for i, row in zip(idx, g.log_densities(y)):

@@ -129,13 +129,19 @@ class ContinuousScorer:
         self.log_evidence = 0.0
 
     def update(self, log_bs):
-        """Add one frame given its per-model (K_m,) log-densities; return P(c_t | y_1..t)."""
+        """
+        Add one frame given its per-model (K_m,) log-densities; return P(c_t | y_1..t).
+
+        log_bs: a sequence of (K_m,) arrays, or one (C, K) array when every K_m is K.
+        """
+        stacked = isinstance(log_bs, np.ndarray)
         log_class = np.empty(self.n_models)
         joint, log_m = [], []
         log_t = np.log(self.frames + 1.0)
         with np.errstate(divide='ignore', invalid='ignore'):
             for k, (idx, g) in enumerate(self._groups):
-                log_b = self.scale * np.array([log_bs[i] for i in idx]) + self._scaled_offsets[k]
+                rows = log_bs[idx] if stacked else np.array([log_bs[i] for i in idx])
+                log_b = self.scale * rows + self._scaled_offsets[k]
                 if self._alpha is None:
                     pred = self._log_prior + g.log_entry
                     if self.track_entry:

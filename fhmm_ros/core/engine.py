@@ -201,6 +201,7 @@ class StreamRecognizer:
         if self._continuous is not None:
             self._continuous.reset()
             self._recent = np.zeros((self.window, len(self.labels)))   # ring of predictives
+            self._recent_sum = np.zeros(len(self.labels))
             self._history = np.zeros((2, self.backdate, len(self.labels)))  # and posteriors
             self._segment_sums = None     # (sum of predictives, sum of posteriors) of a segment
             self._label = None            # the current continuous label (index)
@@ -370,7 +371,11 @@ class StreamRecognizer:
         """Filter one grid frame; a change of label cuts the segment where the new run began."""
         posterior = self._continuous.update(self._bank.log_densities(frame))
         predictive = self._continuous.log_predictive / self.scale       # includes offsets
-        self._recent[self._k % self.window] = predictive
+        ring = self._k % self.window
+        self._recent_sum += predictive - self._recent[ring]
+        self._recent[ring] = predictive
+        if ring == self.window - 1:          # re-add once per window: no drift on long streams
+            self._recent_sum = self._recent.sum(axis=0)
         row = self._k % self.backdate
         self._history[0][row], self._history[1][row] = predictive, posterior
         if self._segment_sums is None:
@@ -400,7 +405,7 @@ class StreamRecognizer:
     def _continuous_result(self):
         """Return the running result: the filter's posterior, scores over the last window."""
         n = min(self._k, self.window)
-        scores = self._recent.sum(axis=0) / n if n < self.window else self._recent.mean(axis=0)
+        scores = self._recent_sum / n
         posterior = self._continuous.posterior.copy()
         return self._recognition(scores, posterior, n, self._prev[0],
                                  self._stamp_of(self._k - n), int(np.argmax(posterior)))
