@@ -222,7 +222,7 @@ class BankScorer:
         """
         Return one frame's log-densities per model: a list of (K_m,) arrays, bank order.
 
-        When every model has the same joint state count (one group), one (n_models, K) array.
+        When every model has one kind and chain shape (one group): one (n_models, K) array.
         """
         y = np.asarray(y, dtype=float)
         if len(self._groups) == 1 and self._groups[0][0] == list(range(len(self.models))):
