@@ -5,9 +5,15 @@ The baseline is the engine and the default library as committed at --baseline RE
 git archive), loaded in this same process, on the same kind of stream (a random walk in the
 joint space): window mode (a result every frame, as
 publish_rate_hz:=0), segment mode with gap boundaries and, for this engine only, segment mode
-with label boundaries (window labeller + segment scorer). --models LIB times another library
+with label boundaries (window labeller + segment scorer) and continuous mode (the switching
+filter, a result every frame), the last column its ratio to this engine's window mode on
+the same library (the continuous mode's target: <= 1.5x). Each library's cases are timed
+round-robin --repeat times: µs/frame is each case's fastest run (the least disturbed by other
+load on the machine), the last column the median over rounds of its time / window mode's time
+in the same round. --models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Prints µs per frame and the ratio.
-Usage: python bench/engine_cost.py [--frames 1500] [--baseline 694d9ea] [--models DIR ...]
+Usage: python bench/engine_cost.py [--frames 1500] [--repeat 3] [--baseline 694d9ea]
+[--models DIR ...]
 """
 import argparse
 import importlib.util
@@ -72,6 +78,7 @@ def main(argv=None):
     """Print the table; return 0."""
     p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     p.add_argument('--frames', type=int, default=1500)
+    p.add_argument('--repeat', type=int, default=3, help='timed runs per case (the fastest kept)')
     p.add_argument('--baseline', default='694d9ea', help='git ref of the baseline engine')
     p.add_argument('--models', nargs='*', default=[], help='more library folders to time')
     args = p.parse_args(argv)
@@ -82,7 +89,8 @@ def main(argv=None):
     X0 = stream(base_lib, args.frames)
     base_us = per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
                         X0, base_lib.rate_hz, True) * 1e6
-    print(f'{"library":<40} {"mode":<24} {"µs/frame":>9} {"vs baseline window":>19}')
+    print(f'{"library":<40} {"mode":<24} {"µs/frame":>9} {"vs baseline window":>19} '
+          f'{"vs window here":>15}')
     print(f'{"default at baseline (baseline engine)":<40} {"window 2 s":<24} {base_us:9.1f} '
           f'{1.0:18.2f}x')
     for folder in [None] + list(args.models):
@@ -94,11 +102,18 @@ def main(argv=None):
         cases = [(f'window {w:g} s', {'mode': 'window', 'window_s': w}, True),
                  ('segment, gap', {'mode': 'segment'}, False),
                  (f'segment, labels ({w:g} s)', {'mode': 'segment', 'window_s': w,
-                                                 'boundaries': 'labels'}, False)]
-        for label, kwargs, window in cases:
-            us = per_frame(lambda: current.StreamRecognizer(lib, **kwargs), X, lib.rate_hz,
-                           window) * 1e6
-            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x')
+                                                 'boundaries': 'labels'}, False),
+                 ('continuous', {'mode': 'continuous', 'window_s': w}, True)]
+        runs = {label: [] for label, _, _ in cases}
+        for _ in range(max(1, args.repeat)):
+            for label, kwargs, window in cases:
+                runs[label].append(per_frame(lambda: current.StreamRecognizer(lib, **kwargs),
+                                             X, lib.rate_hz, window) * 1e6)
+        here = np.array(runs[cases[0][0]])           # the first case: window mode
+        for label, times in runs.items():
+            us = min(times)
+            ratio = float(np.median(np.array(times) / here))
+            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x {ratio:14.2f}x')
         if folder is None:
             seg = per_frame(lambda: old.StreamRecognizer(base_lib, mode='segment'), X0,
                             base_lib.rate_hz, False) * 1e6
