@@ -29,7 +29,7 @@ def test_default_library_carries_the_calibration_and_how_it_was_chosen():
     assert record['window_s'] == s['recognition']['window_s']
     assert record['normaliser'] == s['recognition']['normaliser']
     assert set(record['offsets']) == set(lib.labels)
-    assert set(record['threshold']) == {'window', 'segment'}
+    assert set(record['threshold']) == {'window', 'segment', 'continuous'}
     assert record['lopo'] == s['recognition']['lopo']
 
 
