@@ -38,7 +38,7 @@ def test_log_likelihoods_are_per_frame(hdm05_root, capsys):
     classify.main([str(take)])
     row = json.loads(capsys.readouterr().out)
     lib = load_library()
-    X = load_motion(take).positions
+    X = lib.observations(load_motion(take).positions)    # what the models observe
     expected = lib[row['label']].model.score(X) / len(X)
     assert row['log_likelihoods'][row['label']] == pytest.approx(expected)
 

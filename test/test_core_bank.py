@@ -100,7 +100,7 @@ def test_on_real_takes_the_exact_score_lies_within_each_value_and_its_gap(hdm05_
     bank = BankScorer(models)
     n_certified = 0
     for motion in load_takes(paths, rate=lib.rate_hz):
-        X = motion.positions
+        X = lib.observations(motion.positions)
         bank.reset()
         for y in X:
             value, _ = bank.update(y)

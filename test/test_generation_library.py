@@ -89,7 +89,7 @@ def test_a_library_with_stored_statistics_sets_the_duration_and_the_end(tmp_path
     provenance = dict(m.provenance, **generation_stats(m.model, takes, RATE))
     saved = library.save_library(tmp_path / 'lib', [library.MotionModel(
         label=m.label, model=m.model, joint_names=m.joint_names, rate_hz=RATE,
-        provenance=provenance)])
+        provenance=provenance, features=m.features)])
     loaded = library.load_library(saved.path)[m.label]
     assert loaded.provenance['durations']['mean_frames'] == pytest.approx(45.0)
     tr = generate(loaded.model, RATE, LIB.joint_names, LOWER, UPPER,
