@@ -4,10 +4,12 @@ The leave-one-performer-out protocol (fhmm_ros.experiments.lopo) against oracles
 Hand-made figures, and on real HDM05 takes the tools it must agree with (Library.classify,
 the recognizer's engine).
 """
+from dataclasses import asdict
 import math
 
 from fhmm_ros.core import GaussianHMM
 from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, RECORD, StreamRecognizer
+from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library import add_models, Library, load_library, MotionModel
 import numpy as np
@@ -28,6 +30,23 @@ def test_performer_and_settings_parsing():
     s = lopo.Settings(kind='hmm', chains=1, states=15, min_covar=0.03)
     assert s.train_arguments()[:2] == ['--model', 'hmm'] and '--chains' not in \
         s.train_arguments() and '0.03' in s.train_arguments()
+
+
+def test_velocity_settings_parse_name_and_keep_old_cache_keys():
+    v = lopo.Settings(**lopo.parse_settings('hmm:20@0.03+v4x0.2'))
+    assert (v.velocity_span, v.velocity_weight) == (4, 0.2)
+    assert v.features == FeatureMap(4, 0.2) and v.name == 'HMM-20 floor 0.03 + velocity 4x0.2'
+    assert lopo.parse_settings('hmm:20@0.03+v4')['velocity_weight'] == 0.1
+    args = v.train_arguments()
+    assert args[args.index('--velocity-span') + 1] == '4'
+    assert args[args.index('--velocity-weight') + 1] == '0.2'
+    plain = lopo.Settings(kind='hmm', chains=1, states=20, min_covar=0.03)
+    assert 'velocity_span' not in plain.record()       # position-only records as before
+    assert plain.record() == {k: x for k, x in asdict(plain).items() if 'velocity' not in k}
+    takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
+    assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
+    with pytest.raises(ValueError):
+        lopo.parse_settings('hmm:20@0.03+v')
 
 
 def test_logistic_offsets_undo_a_per_model_bias():
