@@ -11,17 +11,21 @@ OCCUPIED = 1e-10  # expected frames below which a state is treated as unvisited
 
 def update_chain_means(sum_SS, sum_SY, old_means, blocks):
     """
-    W_new = pinv(sum_t <S_t S_t'>) sum_t <S_t> y_t', split back into per-chain (N_m, D) blocks.
+    W_new = argmin_W tr(W' sum <S S'> W) - 2 tr(W' sum <S> y'): G&J's W update, per chain.
 
-    The indicator blocks each sum to one, so sum <S S'> is singular (rank sum N_m - M + 1); the
-    pseudo-inverse picks the minimum-norm maximiser. Unvisited states keep their old means,
-    which cannot change the likelihood.
+    The indicator blocks each sum to one, so sum <S S'> is singular (rank sum N_m - M + 1);
+    the minimum-norm minimiser is taken. Unvisited states keep their old means, which
+    cannot change the likelihood; removing them leaves a direction that moves a constant
+    between two chains almost flat (curvature ~ the removed occupancy). lstsq applies the
+    SVD to sum <S> y' before dividing by the singular values, so such a direction costs at
+    most rounding; pinv(sum <S S'>) @ sum <S> y' would lose eps |sum <S> y'| / curvature in
+    every direction (nats of expected log-likelihood on real takes).
     """
     occupied = np.diag(sum_SS) > OCCUPIED
     W = np.concatenate(old_means, axis=0).copy()
     idx = np.flatnonzero(occupied)
     if idx.size:
-        W[idx] = np.linalg.pinv(sum_SS[np.ix_(idx, idx)], hermitian=True) @ sum_SY[idx]
+        W[idx] = np.linalg.lstsq(sum_SS[np.ix_(idx, idx)], sum_SY[idx], rcond=None)[0]
     return [W[a:b] for a, b in blocks]
 
 
