@@ -14,12 +14,13 @@ def update_chain_means(sum_SS, sum_SY, old_means, blocks):
     W_new = argmin_W tr(W' sum <S S'> W) - 2 tr(W' sum <S> y'): G&J's W update, per chain.
 
     The indicator blocks each sum to one, so sum <S S'> is singular (rank sum N_m - M + 1);
-    the minimum-norm minimiser is taken. Unvisited states keep their old means, which
-    cannot change the likelihood; removing them leaves a direction that moves a constant
-    between two chains almost flat (curvature ~ the removed occupancy). lstsq applies the
-    SVD to sum <S> y' before dividing by the singular values, so such a direction costs at
-    most rounding; pinv(sum <S S'>) @ sum <S> y' would lose eps |sum <S> y'| / curvature in
-    every direction (nats of expected log-likelihood on real takes).
+    the minimum-norm minimiser is taken (numpy's rank cutoff, eps x size). Unvisited states
+    keep their old means, which cannot change the likelihood; removing them leaves a
+    direction that moves a constant between two chains almost flat (curvature ~ the removed
+    occupancy). lstsq applies the SVD to sum <S> y' before dividing by the singular values,
+    so such a direction costs at most rounding; pinv(sum <S S'>) @ sum <S> y' would lose
+    eps |sum <S> y'| / curvature in every direction (nats of expected log-likelihood on real
+    takes, docs/performance.md).
     """
     occupied = np.diag(sum_SS) > OCCUPIED
     W = np.concatenate(old_means, axis=0).copy()
