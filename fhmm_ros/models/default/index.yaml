@@ -38,12 +38,14 @@ recognition:
       continuous_segment_accuracy: 0.8118, continuous_segments: 170, continuous_segment_take_accuracy: 0.7979,
       continuous_boundary_error_median_s: 0.0667, false_unknown_takes: 0.016, false_label_takes: 0.9734,
       false_label_window: 0.9805}
-    candidates: [HMM-15 floor 0.03 + velocity 4x0.1, HMM-15 floor 0.03 + velocity 4x0.2, HMM-20 floor
-        0.03, HMM-20 floor 0.03 + velocity 4x0.1, HMM-20 floor 0.03 + velocity 4x0.2]
+    candidates: [HMM-15 floor 0.03 + velocity 4x0.1, HMM-15 floor 0.03 + velocity 4x0.2, HMM-15 floor
+        0.03 + velocity 8x0.2, HMM-20 floor 0.03, HMM-20 floor 0.03 + velocity 4x0.1, HMM-20 floor 0.03
+        + velocity 4x0.2, HMM-20 floor 0.03 + velocity 8x0.1, HMM-20 floor 0.03 + velocity 8x0.2]
     windows: [1.0]
     iterations: 100
     command: python -m fhmm_ros.tools.evaluate_lopo ../shared/data/hdm05 --settings hmm:20@0.03+v4x0.2
-      hmm:20@0.03+v4 hmm:15@0.03+v4 hmm:15@0.03+v4x0.2 hmm:20@0.03 --windows 1
+      hmm:20@0.03+v4 hmm:15@0.03+v4 hmm:15@0.03+v4x0.2 hmm:20@0.03 --windows 1, then --settings hmm:20@0.03+v8x0.2
+      hmm:20@0.03+v8 hmm:15@0.03+v8x0.2 --merge (two runs merged)
 models:
 - label: depositFloorR
   file: depositFloorR.npz
