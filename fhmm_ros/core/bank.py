@@ -48,6 +48,15 @@ class GroupLogTransitions(logspace.LogTransitions):
         return full
 
 
+def group_log_step(sizes, log_trans, la):
+    """Return log (A' x) for (G, S, K) log vectors, chain by chain (GroupLogTransitions)."""
+    G, S = la.shape[:2]
+    x = la
+    for n, t in zip(sizes, log_trans):
+        x = t.contract_group(x.reshape(G, S, n, -1)).transpose(0, 1, 3, 2)
+    return x.reshape(G, S, -1)
+
+
 class _Group:
     """Models with identical chain sizes: stacked parameters and (G, S, K) forward filters."""
 
@@ -110,11 +119,7 @@ class _Group:
 
     def log_step(self, la):
         """Advance (G, S, K) log-space filters through each model's own transitions."""
-        G, S = la.shape[:2]
-        x = la
-        for n, t in zip(self.sizes, self.log_trans):
-            x = t.contract_group(x.reshape(G, S, n, -1)).transpose(0, 1, 3, 2)
-        return x.reshape(G, S, -1)
+        return group_log_step(self.sizes, self.log_trans, la)
 
     def update(self, y, opened, frames):
         """

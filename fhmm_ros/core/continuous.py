@@ -29,7 +29,7 @@ frame, so nothing underflows whatever the gap between models: exact for any dyna
 no bound to carry.
 """
 from fhmm_ros.core import logspace
-from fhmm_ros.core.bank import GroupLogTransitions
+from fhmm_ros.core.bank import group_log_step, GroupLogTransitions
 import numpy as np
 
 ENTRIES = ('start', 'uniform')
@@ -69,11 +69,7 @@ class _Group:
 
     def log_step(self, la):
         """Return log (A_c' x(c)) for (G, B, K) log vectors, chain by chain."""
-        G, B = la.shape[:2]
-        x = la
-        for n, t in zip(self.sizes, self.log_trans):
-            x = t.contract_group(x.reshape(G, B, n, -1)).transpose(0, 1, 3, 2)
-        return x.reshape(G, B, -1)
+        return group_log_step(self.sizes, self.log_trans, la)
 
 
 class ContinuousScorer:
