@@ -10,8 +10,9 @@ import math
 from fhmm_ros.core import GaussianHMM
 from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, RECORD, StreamRecognizer
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.scoring import Emission
 from fhmm_ros.experiments import lopo
-from fhmm_ros.library import add_models, Library, load_library, MotionModel
+from fhmm_ros.library import add_models, Library, load_library, MotionModel, save_library
 import numpy as np
 import pytest
 
@@ -42,11 +43,38 @@ def test_velocity_settings_parse_name_and_keep_old_cache_keys():
     assert args[args.index('--velocity-weight') + 1] == '0.2'
     plain = lopo.Settings(kind='hmm', chains=1, states=20, min_covar=0.03)
     assert 'velocity_span' not in plain.record()       # position-only records as before
-    assert plain.record() == {k: x for k, x in asdict(plain).items() if 'velocity' not in k}
+    assert plain.record() == {k: x for k, x in asdict(plain).items()
+                              if 'velocity' not in k and k != 'emission_dof'}
     takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
     assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
     with pytest.raises(ValueError):
         lopo.parse_settings('hmm:20@0.03+v')
+
+
+def test_student_t_settings_share_the_fold_training_of_their_gaussian_twin():
+    t = lopo.Settings(**lopo.parse_settings('hmm:20@0.03+v4x0.2+t5'))
+    g = lopo.Settings(**lopo.parse_settings('hmm:20@0.03+v4x0.2'))
+    assert t.emission == Emission(5.0) and g.emission.gaussian and 'emission_dof' not in g.record()
+    assert t.name == 'HMM-20 floor 0.03 + velocity 4x0.2, Student-t 5'
+    assert t.record()['emission_dof'] == 5.0 and t.record() != g.record()
+    takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
+    assert lopo.fingerprint(t, takes) == lopo.fingerprint(g, takes)   # scoring only
+    args = t.train_arguments()
+    assert args[args.index('--emission-dof') + 1] == '5'
+    assert lopo.Settings(**lopo.parse_settings('hmm:20@0.03+t3')).emission_dof == 3.0
+
+
+def test_a_cached_fold_library_is_scored_by_the_settings_emission(tmp_path):
+    rng = np.random.default_rng(0)
+    X = np.cumsum(rng.normal(0, 0.05, (40, 2)), axis=0)
+    model = GaussianHMM(n_states=3, n_iter=3, random_state=0).fit([X])
+    takes = [('a', 'HDM_bd_a_1', 'bd', X, None)]
+    t = lopo.Settings(**lopo.parse_settings('hmm:3@0.03+t5'))
+    folder = tmp_path / f'hmm-{lopo.fingerprint(t, takes)}'
+    save_library(folder, [MotionModel('a', model, ('j0', 'j1'), 30.0)])
+    lib = lopo.fold_library(takes, t, tmp_path)
+    assert lib.emission == Emission(5.0) and load_library(folder).emission.gaussian
+    assert lopo.take_scores(lib, takes)[0, 0] == pytest.approx(Emission(5.0).score(model, X) / 40)
 
 
 def test_logistic_offsets_undo_a_per_model_bias():

@@ -60,8 +60,12 @@ def group_log_step(sizes, log_trans, la):
 class _Group:
     """Models with identical chain sizes: stacked parameters and (G, S, K) forward filters."""
 
-    def __init__(self, models, entry, exact=False):
+    def __init__(self, models, entry, exact=False, emission=None):
         self.sizes = [len(p) for p in models[0].chain_parameters()[0]]
+        self.emission = None if emission is None or emission.gaussian else emission
+        if self.emission is not None:     # per-joint terms of all G*K states, stacked
+            self.terms = self.emission.terms(np.concatenate([m.state_means() for m in models]),
+                                             np.concatenate([m.state_covars() for m in models]))
         terms = [_emission_terms(m) for m in models]
         # [precision | -2 precision * mean] (G*K, 2D): one product gives the quadratic form.
         self.coef = np.concatenate([np.hstack([t[0], -2.0 * t[1]]) for t in terms])
@@ -105,7 +109,9 @@ class _Group:
                                               self.log_E[:, which])
 
     def log_densities(self, y):
-        """(G, K) log N(y; state mean, state covariance) for one frame y (D,)."""
+        """(G, K) log-density of one frame y (D,) per state: Gaussian, or the bank's emission."""
+        if self.emission is not None:
+            return self.emission.log_densities(y, None, None, self.terms).reshape(self.G, self.K)
         quad = self.coef @ np.concatenate([y * y, y]) + self.const
         return (-0.5 * quad).reshape(self.G, self.K)
 
@@ -167,9 +173,10 @@ class BankScorer:
     window=None: segment mode, everything since reset() from each model's start distribution.
     window=L frames: sliding window of length in [L - L / n_filters, L], chains entered in any
     state (uniform per chain), cost per frame independent of L.
+    emission: a scoring.Emission for the frames' densities (None: the models' Gaussians).
     """
 
-    def __init__(self, models, window=None, n_filters=4, exact=False):
+    def __init__(self, models, window=None, n_filters=4, exact=False, emission=None):
         self.models = list(models)
         if not self.models:
             raise ValueError('models is empty: a bank needs at least one model')
@@ -184,7 +191,8 @@ class BankScorer:
             key = (type(m).__name__, tuple(len(p) for p in m.chain_parameters()[0]))
             keys.setdefault(key, []).append(i)
         entry = 'start' if self.window is None else 'uniform'
-        self._groups = [(idx, _Group([self.models[i] for i in idx], entry, self.exact))
+        self._groups = [(idx, _Group([self.models[i] for i in idx], entry, self.exact,
+                                     emission))
                         for idx in keys.values()]
         self.reset()
 

@@ -165,7 +165,10 @@ class StreamRecognizer:
         models = [m.model for m in library]
         # joint positions -> what the models observe (velocities restart with each segment)
         self._features = getattr(library, 'features', FeatureMap()).online(self.rate)
-        self._bank = BankScorer(models, window=self.window, n_filters=n_filters)
+        # how a frame is scored under a state: the models' Gaussians or the library's emission
+        emission = getattr(library, 'emission', None)
+        self._bank = BankScorer(models, window=self.window, n_filters=n_filters,
+                                emission=emission)
         self._labeller = None
         self._continuous = None
         if mode == 'continuous':
@@ -181,7 +184,8 @@ class StreamRecognizer:
             self.window = window
             self.backdate = max(1, int(round(BACKDATE_S * self.rate)))
         if self.boundaries == 'labels':
-            self._labeller = BankScorer(models, window=window, n_filters=n_filters)
+            self._labeller = BankScorer(models, window=window, n_filters=n_filters,
+                                        emission=emission)
             self.hold = max(1, int(round(hold_s * self.rate)))
             if lag_s is None:     # the library's calibrated lag, else half a window
                 record = dict(getattr(library, 'records', {}).get(RECORD) or {})

@@ -21,6 +21,7 @@ Training goes through train_models() only, so it can be re-pointed to another tr
 layer in one place. Fold libraries are cached by a hash of (settings, training takes and
 their frames) in a cache folder: a changed retargeting or setting trains afresh.
 """
+import dataclasses
 from dataclasses import asdict, dataclass
 import hashlib
 import json
@@ -30,6 +31,7 @@ import re
 
 from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, StreamRecognizer, UNKNOWN
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.scoring import Emission
 from fhmm_ros.library import load_library
 import numpy as np
 from scipy.optimize import minimize
@@ -62,6 +64,12 @@ class Settings:
     topology: str = 'left-to-right'
     velocity_span: int = 0         # frames (0: the models observe positions only)
     velocity_weight: float = 0.1   # seconds
+    emission_dof: float = None     # recognition's Student-t degrees (None: Gaussian)
+
+    @property
+    def emission(self):
+        """Return how the fold libraries' frames are scored (scoring.Emission)."""
+        return Emission(self.emission_dof)
 
     @property
     def features(self):
@@ -76,6 +84,8 @@ class Settings:
         name = f'{shape} floor {self.min_covar:g}'
         if self.velocity_span:
             name += f' + velocity {self.velocity_span}x{self.velocity_weight:g}'
+        if self.emission_dof is not None:
+            name += f', Student-t {self.emission_dof:g}'
         return name
 
     def record(self):
@@ -83,6 +93,14 @@ class Settings:
         out = asdict(self)
         if not self.velocity_span:
             del out['velocity_span'], out['velocity_weight']
+        if self.emission_dof is None:
+            del out['emission_dof']
+        return out
+
+    def training_record(self):
+        """Return what training depends on (record() less the emission: scoring only)."""
+        out = self.record()
+        out.pop('emission_dof', None)
         return out
 
     def train_arguments(self):
@@ -93,6 +111,8 @@ class Settings:
         if self.velocity_span:
             args += ['--velocity-span', str(self.velocity_span), '--velocity-weight',
                      f'{self.velocity_weight:g}']
+        if self.emission_dof is not None:
+            args += ['--emission-dof', f'{self.emission_dof:g}']
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
@@ -100,17 +120,18 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally '+v4' or '+v4x0.1' (velocities).
+    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally '+v4' or '+v4x0.1' (velocities), '+t5'.
 
     Iterations and seed come from the caller; +vSPAN[xWEIGHT] adds the joint velocities over
-    SPAN frames, times WEIGHT seconds (default 0.1), to what the models observe.
+    SPAN frames, times WEIGHT seconds (default 0.1), to what the models observe; +tDOF scores
+    recognition's frames by a Student-t of DOF degrees of freedom (fhmm_ros.core.scoring).
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)'
-                         r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?', text.strip())
+                         r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?', text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
-    kind, chains, states, floor, span, weight = match.groups()
+    kind, chains, states, floor, span, weight, dof = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
@@ -118,6 +139,8 @@ def parse_settings(text):
     if span is not None:
         out['velocity_span'] = int(span)
         out['velocity_weight'] = float(weight) if weight is not None else 0.1
+    if dof is not None:
+        out['emission_dof'] = float(dof)
     return out
 
 
@@ -153,7 +176,7 @@ def select(takes, who):
 
 def fingerprint(settings, takes):
     """Hash of settings and training takes (names and frames): the cache key of a library."""
-    h = hashlib.sha256(json.dumps(settings.record(), sort_keys=True).encode())
+    h = hashlib.sha256(json.dumps(settings.training_record(), sort_keys=True).encode())
     for label, name, _, X, _ in sorted(takes, key=lambda t: (t[0], t[1])):
         h.update(f'{label}/{name}/{X.shape}'.encode())
         h.update(np.ascontiguousarray(X, dtype=np.float64).tobytes())
@@ -177,11 +200,19 @@ def train_models(takes, settings, out, jobs=1):
 
 
 def fold_library(takes, settings, cache, jobs=1):
-    """Return the library trained on takes with settings, from the cache when it is there."""
+    """
+    Return the library trained on takes with settings, from the cache when it is there.
+
+    Fold libraries are cached as trained (their frames scored as Gaussians); the settings'
+    emission is applied on loading, so settings differing only in it share one training.
+    """
     folder = pathlib.Path(cache) / f'{settings.kind}-{fingerprint(settings, takes)}'
     if (folder / 'index.yaml').is_file():
-        return load_library(folder)
-    return train_models(takes, settings, folder, jobs=jobs)
+        lib = load_library(folder)
+    else:
+        lib = train_models(takes, dataclasses.replace(settings, emission_dof=None), folder,
+                           jobs=jobs)
+    return lib.scored_by(settings.emission)
 
 
 # -- scoring ----------------------------------------------------------------------------------
@@ -189,7 +220,7 @@ def take_scores(lib, takes):
     """Return (n_takes, n_models) log-likelihood per frame of every take under every model."""
     with np.errstate(all='ignore'):
         observed = [lib.observations(t[3]) for t in takes]
-        return np.array([[m.model.score(Y) / len(Y) for m in lib] for Y in observed])
+        return np.array([[m.score(Y) / len(Y) for m in lib] for Y in observed])
 
 
 def fit_offsets(scores, truth, kind):

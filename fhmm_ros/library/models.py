@@ -4,12 +4,13 @@ A library at run time: labelled models sharing one joint order and rate, and the
 Nothing here reads or writes files (fhmm_ros.library.storage does); the recognizer and
 classify use Library.columns, log_likelihoods and classify.
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import math
 import pathlib
 
 from fhmm_ros.core import FactorialHMM
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.scoring import Emission
 from fhmm_ros.library.errors import LibraryError
 import numpy as np
 
@@ -26,10 +27,15 @@ class MotionModel:
     licence: str = 'unspecified'
     file: str = None                   # the .npz it was loaded from, if any
     features: FeatureMap = FeatureMap()   # what the model observes (default: the positions)
+    emission: Emission = Emission()       # how recognition scores a frame (default: Gaussian)
 
     def observations(self, X):
         """Return what the model observes of (T, J) positions in joint_names order."""
         return self.features.transform(X, self.rate_hz)
+
+    def score(self, Y):
+        """Return log P(Y | model) of observations Y (T, F), frames scored by `emission`."""
+        return self.emission.score(self.model, Y)
 
     @property
     def kind(self):
@@ -78,6 +84,11 @@ class Library:
                                    f'model {m.label!r} observes {m.features.describe()}, '
                                    f'{first.label!r} {first.features.describe()}; all models '
                                    'must observe the same features')
+            if m.emission != first.emission:
+                raise LibraryError(m.file or path or '<library>', 'emission',
+                                   f'model {m.label!r} scores frames by '
+                                   f'{m.emission.describe()}, {first.label!r} by '
+                                   f'{first.emission.describe()}; all models must share one')
         self.models = models
         self.path = None if path is None else pathlib.Path(path)
         self.attribution = attribution
@@ -102,6 +113,16 @@ class Library:
     def features(self):
         """Return the FeatureMap every model observes its joint positions through."""
         return self.models[0].features
+
+    @property
+    def emission(self):
+        """Return how every model's frames are scored in recognition (scoring.Emission)."""
+        return self.models[0].emission
+
+    def scored_by(self, emission):
+        """Return this library with every model's frames scored by `emission` (not saved)."""
+        return Library([replace(m, emission=emission) for m in self.models], path=self.path,
+                       attribution=self.attribution, records=self.records)
 
     def observations(self, X):
         """Return what the models observe of (T, J) positions in the library's joint order."""
@@ -138,7 +159,7 @@ class Library:
     def log_likelihoods(self, X):
         """Return {label: log P(X | model) / frames} for X (T, D) in the library's joint order."""
         Y = self.observations(X)
-        return {m.label: float(m.model.score(Y)) / len(Y) for m in self.models}
+        return {m.label: float(m.score(Y)) / len(Y) for m in self.models}
 
     def classify(self, X):
         """Return (winning label, {label: log-likelihood per frame})."""

@@ -20,6 +20,7 @@ import zipfile
 
 from fhmm_ros.core import FactorialHMM, GaussianHMM
 from fhmm_ros.core.features import FeatureMap, RECORD as FEATURES
+from fhmm_ros.core.scoring import Emission, RECORD as EMISSION
 from fhmm_ros.library.errors import LibraryError
 from fhmm_ros.library.models import Library, MotionModel
 from fhmm_ros.library.validation import check_label, check_model, require, TYPES
@@ -230,6 +231,10 @@ def _load_entry(folder, index_path, i, entry):
         features = FeatureMap.from_record(entry.get(FEATURES))
     except ValueError as exc:
         raise LibraryError(index_path, f'{where}.{FEATURES}', str(exc)) from None
+    try:
+        emission = Emission.from_record(entry.get(EMISSION))
+    except ValueError as exc:
+        raise LibraryError(index_path, f'{where}.{EMISSION}', str(exc)) from None
     path = _model_path(folder, entry.get('file'), index_path, f'{where}.file')
     if sha256_of(path) != digest.lower():
         raise LibraryError(path, 'sha256', 'file content does not match the index (corrupt or '
@@ -240,7 +245,7 @@ def _load_entry(folder, index_path, i, entry):
     check_model(model, path)
     return MotionModel(label=label, model=model, joint_names=tuple(names), rate_hz=rate,
                        provenance=provenance, licence=licence, file=str(path),
-                       features=features)
+                       features=features, emission=emission)
 
 
 def load_library(path=None):
@@ -271,6 +276,8 @@ def _entry(m, file_name, digest):
              'joint_names': list(m.joint_names)}
     if m.features.to_record() is not None:      # positions only: the index as before
         entry[FEATURES] = m.features.to_record()
+    if m.emission.to_record() is not None:      # Gaussian: the index as before
+        entry[EMISSION] = m.emission.to_record()
     entry['provenance'] = provenance
     return entry
 

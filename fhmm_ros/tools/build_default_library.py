@@ -53,6 +53,9 @@ def description(s):
     if s.get('velocity_span'):
         floor += (f', observing joint positions and velocities (over {s["velocity_span"]} '
                   f'frames, x {s.get("velocity_weight", 0.1):g} s)')
+    if s.get('emission_dof') is not None:
+        floor += (f', recognition scoring each joint by a Student-t of {s["emission_dof"]:g} '
+                  'degrees of freedom')
     return (f'Default fhmm_ros library: one {s["model"].upper()} ({shape}) per HDM05 class, '
             f'{takes} of actors bd, bk, dg at {s["rate_hz"]:g} Hz, {s["iterations"]} EM '
             f'iterations{floor}, seed {s["seed"]}. Regenerate with python -m '
@@ -69,7 +72,8 @@ def calibrate(out, data, s, cache, jobs):
                              states=s['states'], iterations=s['iterations'],
                              min_covar=s['min_covar'], seed=s['seed'], topology=s['topology'],
                              velocity_span=int(s.get('velocity_span', 0)),
-                             velocity_weight=float(s.get('velocity_weight', 0.1)))
+                             velocity_weight=float(s.get('velocity_weight', 0.1)),
+                             emission_dof=s.get('emission_dof'))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], rec['window_s'],
                                cache=cache or scratch, jobs=jobs, seed=s['seed'],

@@ -19,6 +19,7 @@ import pathlib
 import sys
 
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.scoring import Emission
 from fhmm_ros.tools import adapt
 from fhmm_ros.tools._args import add_runner_arguments, exemplars_arg, positive_int, runner_of
 from fhmm_ros.training import build, data as training_data
@@ -69,6 +70,11 @@ def parser():
                    'frames (default 0: positions only; the default library uses 4)')
     p.add_argument('--velocity-weight', type=float, default=0.1, metavar='SECONDS',
                    help='velocity (rad/s) x SECONDS is what the models see (default 0.1)')
+    p.add_argument('--emission-dof', type=float, default=None, metavar='DOF',
+                   help='recognition scores each joint of a frame by a Student-t with DOF '
+                   'degrees of freedom (fitted mean, variance as scale; robust to a joint a '
+                   'new performer holds differently) instead of the Gaussian EM fits '
+                   '(default: Gaussian; the default library uses 5)')
     add_runner_arguments(p)
     g = p.add_argument_group('model selection and hybrid libraries (fhmm_ros.training)')
     g.add_argument('--select', choices=('bic', 'heldout'),
@@ -113,7 +119,8 @@ def _train(args, runner):
               'licence': args.licence or licence or 'unspecified', 'attribution': attribution,
               'progress': not args.quiet, 'short_takes': args.short_takes,
               'min_covar': args.min_covar,
-              'features': FeatureMap(args.velocity_span, args.velocity_weight)}
+              'features': FeatureMap(args.velocity_span, args.velocity_weight),
+              'emission': Emission(args.emission_dof)}
     candidates = parse_specs(args.candidates, args.topology) if args.candidates else None
     if args.hybrid:
         return build.hybrid_library(

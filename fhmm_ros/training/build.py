@@ -12,6 +12,7 @@ import pathlib
 
 from fhmm_ros.core.durations import generation_stats
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.scoring import Emission
 from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.training import hybrid
 from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
@@ -82,7 +83,13 @@ def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=
         jobs=jobs, exemplars=s['exemplars'], data_name=s['data_name'], licence=s['licence'],
         attribution=attribution, progress=progress, description=description,
         short_takes=s['short_takes'], min_covar=s.get('min_covar'),
-        features=features_of(s))
+        features=features_of(s), emission=emission_of(s))
+
+
+def emission_of(settings):
+    """Return the Emission a settings dict asks for (no emission_dof key: Gaussian)."""
+    dof = settings.get('emission_dof')
+    return Emission(None if dof is None else float(dof))
 
 
 def features_of(settings):
@@ -94,7 +101,8 @@ def features_of(settings):
 def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to-right',
                   iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
                   licence='unspecified', attribution=None, progress=True, description=None,
-                  short_takes='error', min_covar=None, features=None):
+                  short_takes='error', min_covar=None, features=None,
+                  emission=None):
     """
     Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
 
@@ -102,7 +110,8 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     label alone, so the seed is the base seed); takes are chosen per label by
     choose_exemplars(seed) and listed in each model's provenance (with any skipped ones).
     min_covar: the variance floor (None: the core's default, not recorded); features: the
-    FeatureMap the models observe (None: the positions).
+    FeatureMap the models observe (None: the positions); emission: how recognition scores
+    their frames (a scoring.Emission; None: the Gaussians EM fits).
     """
     features = features or FeatureMap()
     chains = 1 if kind == 'hmm' else int(chains)
@@ -132,14 +141,15 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
         with_model_facts(provenance, model, items, rate, features)
         models.append(MotionModel(label=label, model=model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
-                                  provenance=provenance, licence=licence, features=features))
+                                  provenance=provenance, licence=licence, features=features,
+                                  emission=emission or Emission()))
     return save_library(out, models, attribution=attribution, description=description)
 
 
 def select_library(data, out, candidates, criterion='bic', iterations=100, tol=None, seed=0,
                    jobs=1, restarts=1, folds=3, exemplars='all', data_name=None,
                    licence='unspecified', attribution=None, progress=True, short_takes='error',
-                   min_covar=None, features=None):
+                   min_covar=None, features=None, emission=None):
     """
     Train each label's model of the shape chosen among candidates by BIC or held-out likelihood.
 
@@ -165,7 +175,8 @@ def select_library(data, out, candidates, criterion='bic', iterations=100, tol=N
         with_model_facts(provenance, sel.model, items, rate, features)
         models.append(MotionModel(label=label, model=sel.model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
-                                  provenance=provenance, licence=licence, features=features))
+                                  provenance=provenance, licence=licence, features=features,
+                                  emission=emission or Emission()))
     return save_library(out, models, attribution=attribution)
 
 
@@ -173,7 +184,8 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
                    iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
                    licence='unspecified', attribution=None, progress=True, short_takes='error',
                    select=None, candidates=None, restarts=1, select_folds=3, folds=3,
-                   group_by=None, distance_samples=10, min_covar=None, features=None):
+                   group_by=None, distance_samples=10, min_covar=None, features=None,
+                   emission=None):
     """
     Train an HMM and an FHMM per label and keep the FHMM only where neighbours are close.
 
@@ -227,7 +239,7 @@ def hybrid_library(data, out, chains=2, states=15, hmm_states=None, topology='le
             with_model_facts(provenance, model, takes, rate, features)
             into.append(MotionModel(label=label, model=model, joint_names=names,
                                     rate_hz=rate, provenance=provenance, licence=licence,
-                                    features=features))
+                                    features=features, emission=emission or Emission()))
     save_library(pathlib.Path(out) / hybrid.SPACE, space, attribution=attribution,
                  description='HMMs measuring the distance space of the hybrid '
                  'library one folder up (not a recognition library)')

@@ -207,10 +207,10 @@ def add_to_library(path, items, label, iterations=100, tol=None, seed=0, distanc
         add_models(space, [MotionModel(label=label, model=add.space_model,
                                        joint_names=lib.joint_names, rate_hz=lib.rate_hz,
                                        provenance=space_provenance, licence=licence,
-                                       features=lib.features)])
+                                       features=lib.features, emission=lib.emission)])
     new = MotionModel(label=label, model=add.model, joint_names=lib.joint_names,
                       rate_hz=lib.rate_hz, provenance=provenance, licence=licence,
-                      features=lib.features)
+                      features=lib.features, emission=lib.emission)
     out = add_models(lib.path, [new], records=add.records,
                      provenance={x: {'hybrid': p} for x, p in add.neighbours.items()})
     return out, add
