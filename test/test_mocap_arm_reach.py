@@ -151,6 +151,23 @@ def test_an_arm_pose_the_robot_takes_gets_a_bound_within_the_resolution(grids, r
         assert not bound.blocked().any()
 
 
+def test_free_joints_reach_what_the_limits_forbid(tree, robot, grids, robot_fk, skeleton):
+    free = {s: arm_reach.arm_grid(s, tree=tree, robot=robot, unlimited=True)
+            for s in arm_reach.SIDES}
+    rng = np.random.default_rng(9)
+    for side in arm_reach.SIDES:
+        # an elbow bent beyond its 135 deg limit: only the free arm copies it
+        q = np.array([[0.3, 0.2, 2.8], [-1.0, 0.5, -2.9]])
+        upper, forearm = _mujoco_arm(robot_fk, skeleton, side, q)
+        assert np.all(arm_reach.arm_bound(free[side], upper, forearm).minmax_deg <= 0.5)
+        assert np.all(arm_reach.arm_bound(grids[side], upper, forearm).minmax_deg > 10.0)
+        # more configurations never do worse, up to the two grids' resolutions
+        upper, forearm = _random_directions(rng, 10), _random_directions(rng, 10)
+        limited = arm_reach.arm_bound(grids[side], upper, forearm)
+        unlimited = arm_reach.arm_bound(free[side], upper, forearm)
+        assert np.all(unlimited.minmax_deg <= limited.minmax_deg + unlimited.resolution_deg)
+
+
 def test_branch_and_bound_equals_the_dense_fine_grid(grids):
     rng = np.random.default_rng(4)
     upper, forearm = _random_directions(rng, 8), _random_directions(rng, 8)
@@ -216,6 +233,8 @@ def test_the_arm_p95_target_is_out_of_reach_on_hdm05(bd_summary):
     for side, arm in bd_summary['arms'].items():
         assert arm['surely_blocked'] > 0.15 and arm['provably_infeasible'], (side, arm)
         assert arm['p95_floor'] > 25.0, side
+        # the per-frame minimiser is a retargeter too: it cannot get under the floor either
+        assert max(arm['at_bound_upper_p95'], arm['at_bound_forearm_p95']) >= arm['p95_floor']
     # arms that hang or swing in the OP3's planes are copied: squats and arm circles
     for name in ('squat1Reps', 'rotateArmsBothBackward1Reps'):
         assert max(bd_summary['classes'][name].values()) < 0.05, name

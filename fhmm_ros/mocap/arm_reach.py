@@ -84,8 +84,13 @@ def _arm_vectors(tree, side):
     return vector, vector
 
 
-def arm_grid(side, step_deg=0.5, coarse=8, tree=None, robot=None):
-    """Return the ArmGrid of arm `side` ('l' or 'r'), grid steps at most `step_deg`."""
+def arm_grid(side, step_deg=0.5, coarse=8, tree=None, robot=None, unlimited=False):
+    """
+    Return the ArmGrid of arm `side` ('l' or 'r'), grid steps at most `step_deg`.
+
+    `unlimited`: let the three arm joints turn fully (-pi..pi) instead of op3.yaml's limits, to
+    tell what the limits block from what the joint axes block.
+    """
     if side not in SIDES:
         raise ValueError(f'side must be one of {SIDES}, got {side!r}')
     if not step_deg > 0:
@@ -95,9 +100,11 @@ def arm_grid(side, step_deg=0.5, coarse=8, tree=None, robot=None):
     robot = load_robot() if robot is None else robot
     tree = robot_tree(robot=robot) if tree is None else tree
     pitch_j, roll_j, elbow_j = arm_joints(tree.joint_names, side)
+    limits = {j: (-np.pi, np.pi) if unlimited else (float(robot.lower[j]), float(robot.upper[j]))
+              for j in (pitch_j, roll_j, elbow_j)}
     axes = []
     for j in (pitch_j, roll_j):
-        lo, hi = robot.lower[j], robot.upper[j]
+        lo, hi = limits[j]
         cells = int(np.ceil(np.degrees(hi - lo) / (step_deg * coarse) - 1e-9))
         axes.append(np.linspace(lo, hi, cells * coarse + 1))   # coarse points nest in it
     steps = [float(np.degrees(a[1] - a[0])) for a in axes]
@@ -118,7 +125,7 @@ def arm_grid(side, step_deg=0.5, coarse=8, tree=None, robot=None):
                    angles=np.stack([pitch, roll], axis=1), upper=upper,
                    axis=axis, along=along, perp=forearm0 - along[:, None] * axis,
                    cross=np.cross(axis, forearm0),
-                   elbow_limits=(float(robot.lower[elbow_j]), float(robot.upper[elbow_j])),
+                   elbow_limits=limits[elbow_j],
                    resolution_deg=resolution, coarse_resolution_deg=coarse * resolution)
 
 
@@ -294,6 +301,10 @@ def summarise(takes, ik=None, threshold=THRESHOLD_DEG):
                'bound_p50': float(np.percentile(values, 50)),
                'bound_p95': float(np.percentile(values, 95)),
                'p95_floor': infeasible_floor(values - res)}
+        # the per-frame minimiser itself as a retargeter (no speed bound, no hand): its p95s
+        for segment, key in (('upper', 'upper_deg'), ('forearm', 'forearm_deg')):
+            arm[f'at_bound_{segment}_p95'] = float(np.percentile(np.concatenate(
+                [getattr(t.bounds[side], key) for t in takes]), 95))
         c = len(values) - 1 - int(np.floor(0.95 * (len(values) - 1)))
         arm['provably_infeasible'] = bool(np.sum(values - res > threshold) > 2 * c)
         if ik is not None:

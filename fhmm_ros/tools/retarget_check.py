@@ -37,6 +37,10 @@ def parser():
                    help='print the best arm errors any retargeter can reach, against the IK')
     p.add_argument('--arm-step', type=float, default=0.5,
                    help='shoulder grid step of --arm-bound, deg (its resolution; 0.5)')
+    p.add_argument('--arm-threshold', type=float, default=25.0,
+                   help='error threshold of --arm-bound, deg (25, the target of issue 11)')
+    p.add_argument('--arm-unlimited', action='store_true',
+                   help='--arm-bound with the arm joints free of their limits (full turns)')
     return p
 
 
@@ -86,7 +90,8 @@ def check(chosen, methods, rate, hand_weight=None, out=None):
     return summaries
 
 
-def check_arm_bound(chosen, rate, step_deg=0.5, hand_weight=None, out=None):
+def check_arm_bound(chosen, rate, step_deg=0.5, hand_weight=None, out=None,
+                    threshold=25.0, unlimited=False):
     """Bound each take's arm errors, compare the IK on the same frames; print, return summary."""
     out = sys.stdout if out is None else out
     from fhmm_ros.mocap import arm_reach, fidelity, ik, load_motion
@@ -94,8 +99,8 @@ def check_arm_bound(chosen, rate, step_deg=0.5, hand_weight=None, out=None):
     from fhmm_ros.mocap.asf import read_asf
     solver = ik.IKRetargeter(hand_weight=hand_weight) if hand_weight is not None else None
     robot_fk = fidelity.RobotFK()
-    grids = {s: arm_reach.arm_grid(s, step_deg, tree=robot_fk.tree, robot=robot_fk.robot)
-             for s in arm_reach.SIDES}
+    grids = {s: arm_reach.arm_grid(s, step_deg, tree=robot_fk.tree, robot=robot_fk.robot,
+                                   unlimited=unlimited) for s in arm_reach.SIDES}
     skeletons, bounds, retargeted, seconds = {}, [], [], 0.0
     for take, asf in chosen:
         if asf not in skeletons:
@@ -109,7 +114,9 @@ def check_arm_bound(chosen, rate, step_deg=0.5, hand_weight=None, out=None):
         bounds.append(arm_reach.take_arm_bound(amc, rate, grids=grids,
                                                n_frames=len(motion.positions)))
         seconds += time.process_time() - start
-    summary = arm_reach.summarise(bounds, retargeted)
+    summary = arm_reach.summarise(bounds, retargeted, threshold)
+    print('arm joints ' + ('free (full turns)' if unlimited else "within op3.yaml's limits"),
+          file=out)
     print_arm_bound(summary, out)
     print(f'bound: {seconds:.1f} s CPU for {len(bounds)} takes', file=out)
     return summary
@@ -120,12 +127,15 @@ def print_arm_bound(summary, out=None):
     out = sys.stdout if out is None else out
     t = summary['threshold']
     arms = summary['arms']
-    print(f'takes {summary["takes"]}; arm bound: min over the joint limits of max(upper arm, '
+    print(f'takes {summary["takes"]}; arm bound: min over arm angles q of max(upper arm, '
           f'forearm error), deg, resolution {arms["l"]["resolution"]:.2f}', file=out)
     rows = [('frames', 'frames', 'd'), (f'no q with both <= {t:g} (%)', 'blocked', '%'),
             (f'  surely (> {t:g} + res) (%)', 'surely_blocked', '%'),
             ('bound p50', 'bound_p50', 'f'), ('bound p95', 'bound_p95', 'f'),
-            ('no p95 pair below', 'p95_floor', 'f'), ('IK max(up, fore) p50', 'ik_p50', 'f'),
+            ('no p95 pair below', 'p95_floor', 'f'),
+            ('at the bound: upper arm p95', 'at_bound_upper_p95', 'f'),
+            ('at the bound: forearm p95', 'at_bound_forearm_p95', 'f'),
+            ('IK max(up, fore) p50', 'ik_p50', 'f'),
             ('IK max(up, fore) p95', 'ik_p95', 'f'),
             (f'IK frames > {t:g} (%)', 'ik_blocked', '%'), ('IK - bound p50', 'gap_p50', 'f'),
             ('IK - bound p95', 'gap_p95', 'f'), ('IK below bound - res', 'below_bound', 'd')]
@@ -177,7 +187,8 @@ def main(argv=None):
         if not chosen:
             raise MocapError(args.root, None, 'no takes selected')
         if args.arm_bound:
-            check_arm_bound(chosen, args.rate, args.arm_step, args.hand_weight)
+            check_arm_bound(chosen, args.rate, args.arm_step, args.hand_weight,
+                            threshold=args.arm_threshold, unlimited=args.arm_unlimited)
         else:
             check(chosen, args.retarget, args.rate, args.hand_weight)
     except (MocapError, ValueError) as exc:
