@@ -27,11 +27,15 @@ value minus the coarse resolution does not exceed the best coarse value can hold
 grid's minimum (branch and bound); the answer equals the dense fine grid's.
 """
 from dataclasses import dataclass
+import pathlib
 
 import numpy as np
 
+from .fidelity import human_segments
+from .human_fk import HumanPose
 from .robot import load_robot
 from .robot_fk import robot_tree
+from .segments import check_bones
 
 SIDES = ('l', 'r')
 THRESHOLD_DEG = 25.0
@@ -252,9 +256,6 @@ def frame_index(n_source, rate, source_rate=120.0, n_frames=None):
 
 def take_arm_bound(amc, rate=30.0, source_rate=120.0, grids=None, n_frames=None):
     """Return the TakeArmBound of an AmcTake; `grids` {side: ArmGrid} are built if not given."""
-    from .fidelity import human_segments
-    from .human_fk import HumanPose
-    from .segments import check_bones
     check_bones(amc.skeleton)
     grids = {s: arm_grid(s) for s in SIDES} if grids is None else grids
     directions, _ = human_segments(HumanPose(amc))
@@ -286,7 +287,6 @@ def summarise(takes, ik=None, threshold=THRESHOLD_DEG):
     `ik`: the matching fhmm_ros.mocap.fidelity TakeFidelity list of a retargeter, same frames,
     compared with the bound frame by frame.
     """
-    import pathlib
     out = {'takes': len(takes), 'threshold': threshold, 'arms': {}, 'classes': {}}
     classes = [pathlib.Path(t.source).parent.name for t in takes]
     for side in SIDES:
@@ -305,8 +305,8 @@ def summarise(takes, ik=None, threshold=THRESHOLD_DEG):
         for segment, key in (('upper', 'upper_deg'), ('forearm', 'forearm_deg')):
             arm[f'at_bound_{segment}_p95'] = float(np.percentile(np.concatenate(
                 [getattr(t.bounds[side], key) for t in takes]), 95))
-        c = len(values) - 1 - int(np.floor(0.95 * (len(values) - 1)))
-        arm['provably_infeasible'] = bool(np.sum(values - res > threshold) > 2 * c)
+        # both segments' p95 <= threshold is impossible for every retargeter
+        arm['provably_infeasible'] = bool(arm['p95_floor'] > threshold)
         if ik is not None:
             own = np.concatenate([np.maximum(f.direction_deg[side + '_upper_arm'],
                                              f.direction_deg[side + '_forearm']) for f in ik])
@@ -320,6 +320,6 @@ def summarise(takes, ik=None, threshold=THRESHOLD_DEG):
                        below_bound=int(np.sum(own < values - res - 1e-6)))
         out['arms'][side] = arm
         for name in sorted(set(classes)):
-            chosen = np.concatenate([m for m, c_ in zip(minmax, classes) if c_ == name])
+            chosen = np.concatenate([m for m, label in zip(minmax, classes) if label == name])
             out['classes'].setdefault(name, {})[side] = float(np.mean(chosen > threshold))
     return out
