@@ -39,7 +39,7 @@ def test_log_likelihoods_are_per_frame(hdm05_root, capsys):
     row = json.loads(capsys.readouterr().out)
     lib = load_library()
     X = lib.observations(load_motion(take).positions)    # what the models observe
-    expected = lib[row['label']].model.score(X) / len(X)
+    expected = lib[row['label']].score(X) / len(X)    # frames scored by the library's emission
     assert row['log_likelihoods'][row['label']] == pytest.approx(expected)
 
 

@@ -3,6 +3,7 @@ import pathlib
 
 from fhmm_ros.core.engine import RECORD
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.scoring import Emission
 from fhmm_ros.library import load_library
 from fhmm_ros.training.build import default_settings
 import pytest
@@ -21,6 +22,7 @@ def test_default_library_has_the_settings_of_its_settings_file():
         assert 'durations' in m.provenance and 'end_states' in m.provenance
     assert lib.rate_hz == s['rate_hz']
     assert lib.features == FeatureMap(s.get('velocity_span', 0), s.get('velocity_weight', 0.1))
+    assert lib.emission == Emission(s.get('emission_dof'))
 
 
 def test_default_library_carries_the_calibration_and_how_it_was_chosen():

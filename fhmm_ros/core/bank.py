@@ -111,7 +111,7 @@ class _Group:
     def log_densities(self, y):
         """(G, K) log-density of one frame y (D,) per state: Gaussian, or the bank's emission."""
         if self.emission is not None:
-            return self.emission.log_densities(y, None, None, self.terms).reshape(self.G, self.K)
+            return self.emission.frame_log_densities(y, self.terms).reshape(self.G, self.K)
         quad = self.coef @ np.concatenate([y * y, y]) + self.const
         return (-0.5 * quad).reshape(self.G, self.K)
 

@@ -91,6 +91,17 @@ class Emission:
             return const - 0.5 * z2.sum(-1)
         return const - 0.5 * (self.dof + 1) * np.log1p(z2).sum(-1)
 
+    def frame_log_densities(self, y, terms):
+        """Return (K,) log-densities of one frame y (D,) from terms(): the live path."""
+        means, scaled, const = terms
+        z = np.subtract(y, means)
+        z *= z
+        z *= scaled
+        if self.gaussian:
+            return const - 0.5 * z.sum(axis=1)
+        np.log1p(z, out=z)
+        return const - (0.5 * (self.dof + 1)) * z.sum(axis=1)
+
     def score(self, model, X):
         """Return log P(X | model) of one (T, D) sequence with frames scored this way."""
         if self.gaussian:

@@ -14,6 +14,7 @@ rate_hz: 30.0
 min_covar: 0.03              # variance floor in rad^2 (chosen by leave-one-performer-out)
 velocity_span: 4             # the models also observe joint velocities over 4 frames (LOPO)
 velocity_weight: 0.2         # seconds: velocity (rad/s) x 0.2 is what the models see
+emission_dof: 10             # recognition scores each joint by a Student-t of 10 dof (LOPO)
 data_name: HDM05
 licence: CC-BY-SA-3.0
 # The recognizer's calibration written into the index (fhmm_ros.experiments.lopo): unknown
@@ -24,73 +25,81 @@ recognition:
   normaliser: none
   window_s: 1.0
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2 / none / window 1 s
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10 / none / window 1 s
     figures:
-      take_accuracy: 0.9309
+      take_accuracy: 0.9894
       takes: 188
-      take_right: 175
-      take_accuracy_raw: 0.9309
-      worst_class: kickLFront1Reps
-      window_accuracy: 0.8002
-      window_accuracy_thresholded: 0.7915
-      window_false_unknown: 0.0189
-      segment_accuracy: 0.624
-      segment_take_accuracy: 0.8298
-      segment_time_accuracy: 0.6797
-      segments: 242
-      true_boundaries: 164
-      boundary_error_median_s: 0.2333
-      boundary_within_0.5s: 0.8435
-      continuous_false_unknown: 0.0117
-      continuous_false_label: 0.9708
-      continuous_accuracy: 0.7895
-      continuous_accuracy_thresholded: 0.7875
-      continuous_segment_accuracy: 0.7576
-      continuous_segments: 165
-      continuous_segment_take_accuracy: 0.7606
-      continuous_boundary_error_median_s: 0.1333
-      false_unknown_takes: 0.0106
-      false_label_takes: 0.9787
-      false_label_window: 0.959
-    nested:
-      take_accuracy: 0.9468
-      takes: 188
-      take_right: 178
-      take_accuracy_raw: 0.9468
+      take_right: 186
+      take_accuracy_raw: 0.9894
       worst_class: sneak2StepsLStart
-      window_accuracy: 0.8002
-      window_accuracy_thresholded: 0.7956
-      window_false_unknown: 0.0087
-      segment_accuracy: 0.6652
-      segment_take_accuracy: 0.7979
-      segment_time_accuracy: 0.6921
-      segments: 224
+      window_accuracy: 0.8191
+      window_accuracy_thresholded: 0.8109
+      window_false_unknown: 0.0138
+      segment_accuracy: 0.7668
+      segment_take_accuracy: 0.9787
+      segment_time_accuracy: 0.7982
+      segments: 223
       true_boundaries: 164
-      boundary_error_median_s: 0.1667
-      boundary_within_0.5s: 0.8553
-      continuous_false_unknown: 0.0097
-      continuous_false_label: 0.9785
-      continuous_accuracy: 0.8277
-      continuous_accuracy_thresholded: 0.8201
-      continuous_segment_accuracy: 0.8118
-      continuous_segments: 170
-      continuous_segment_take_accuracy: 0.7979
+      boundary_error_median_s: 0.1333
+      boundary_within_0.5s: 0.9466
+      continuous_false_unknown: 0.0138
+      continuous_false_label: 0.9354
+      continuous_accuracy: 0.844
+      continuous_accuracy_thresholded: 0.8328
+      continuous_segment_accuracy: 0.8698
+      continuous_segments: 192
+      continuous_segment_take_accuracy: 0.9574
       continuous_boundary_error_median_s: 0.0667
-      false_unknown_takes: 0.016
-      false_label_takes: 0.9734
-      false_label_window: 0.9805
+      false_unknown_takes: 0.0106
+      false_label_takes: 0.9309
+      false_label_window: 0.9538
+    nested:
+      take_accuracy: 0.984
+      takes: 188
+      take_right: 185
+      take_accuracy_raw: 0.984
+      worst_class: sneak2StepsLStart
+      window_accuracy: 0.8129
+      window_accuracy_thresholded: 0.8073
+      window_false_unknown: 0.0097
+      segment_accuracy: 0.7692
+      segment_take_accuracy: 0.9681
+      segment_time_accuracy: 0.7993
+      segments: 221
+      true_boundaries: 164
+      boundary_error_median_s: 0.1333
+      boundary_within_0.5s: 0.9592
+      continuous_false_unknown: 0.0102
+      continuous_false_label: 0.9656
+      continuous_accuracy: 0.841
+      continuous_accuracy_thresholded: 0.8313
+      continuous_segment_accuracy: 0.8541
+      continuous_segments: 185
+      continuous_segment_take_accuracy: 0.9149
+      continuous_boundary_error_median_s: 0.1
+      false_unknown_takes: 0.0106
+      false_label_takes: 0.9309
+      false_label_window: 0.9723
     candidates:
     - HMM-15 floor 0.03 + velocity 4x0.1
     - HMM-15 floor 0.03 + velocity 4x0.2
+    - HMM-15 floor 0.03 + velocity 4x0.2, Student-t 10
+    - HMM-15 floor 0.03 + velocity 4x0.2, Student-t 5
     - HMM-15 floor 0.03 + velocity 8x0.2
     - HMM-20 floor 0.03
     - HMM-20 floor 0.03 + velocity 4x0.1
+    - HMM-20 floor 0.03 + velocity 4x0.1, Student-t 5
     - HMM-20 floor 0.03 + velocity 4x0.2
+    - HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10
+    - HMM-20 floor 0.03 + velocity 4x0.2, Student-t 20
+    - HMM-20 floor 0.03 + velocity 4x0.2, Student-t 3
+    - HMM-20 floor 0.03 + velocity 4x0.2, Student-t 5
     - HMM-20 floor 0.03 + velocity 8x0.1
     - HMM-20 floor 0.03 + velocity 8x0.2
+    - HMM-20 floor 0.03 + velocity 8x0.2, Student-t 10
+    - HMM-20 floor 0.03 + velocity 8x0.2, Student-t 5
     windows:
     - 1.0
     iterations: 100
-    command: python -m fhmm_ros.tools.evaluate_lopo ../shared/data/hdm05 --settings hmm:20@0.03+v4x0.2 hmm:20@0.03+v4
-      hmm:15@0.03+v4 hmm:15@0.03+v4x0.2 hmm:20@0.03 --windows 1, then --settings hmm:20@0.03+v8x0.2 hmm:20@0.03+v8
-      hmm:15@0.03+v8x0.2 --merge (two runs merged)
+    command: 'evaluate_lopo --settings (17 candidates over three merged runs: the 8 of session 4 and 9 with
+      Student-t scoring) --windows 1 --cache --jobs 2 --merge'

@@ -118,7 +118,9 @@ class Recognizer(Node):
         calibrated = 'calibrated' if record else 'no calibration record'
         self.get_logger().info(
             f'{len(self.library)} models ({", ".join(self.library.labels)}) at '
-            f'{self.library.rate_hz:g} Hz from {self.library.path} ({calibrated}); mode '
+            f'{self.library.rate_hz:g} Hz from {self.library.path} ({calibrated}; observing '
+            f'{self.library.features.describe()}, frames scored by '
+            f'{self.library.emission.describe()}); mode '
             f'{p.get("mode")}, window {self.window_s:g} s, threshold {self.engine.threshold:.4g}'
             + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else '')
             + (f', continuous {self.engine.continuous}' if p.get('mode') == 'continuous'

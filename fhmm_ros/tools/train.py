@@ -74,7 +74,7 @@ def parser():
                    help='recognition scores each joint of a frame by a Student-t with DOF '
                    'degrees of freedom (fitted mean, variance as scale; robust to a joint a '
                    'new performer holds differently) instead of the Gaussian EM fits '
-                   '(default: Gaussian; the default library uses 5)')
+                   '(default: Gaussian; the default library uses 10)')
     add_runner_arguments(p)
     g = p.add_argument_group('model selection and hybrid libraries (fhmm_ros.training)')
     g.add_argument('--select', choices=('bic', 'heldout'),

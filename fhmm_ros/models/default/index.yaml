@@ -4,48 +4,54 @@ format: fhmm_ros-motion-library
 schema_version: 1
 description: 'Default fhmm_ros library: one HMM (20 left-to-right states) per HDM05 class, all takes
   of actors bd, bk, dg at 30 Hz, 100 EM iterations, variance floor 0.03 rad^2, observing joint positions
-  and velocities (over 4 frames, x 0.2 s), seed 0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
+  and velocities (over 4 frames, x 0.2 s), recognition scoring each joint by a Student-t of 10 degrees
+  of freedom, seed 0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
 attribution: ATTRIBUTION.md
 recognition:
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -44.18052519055985, window: -60.76031482375858, continuous: -73.91984764338464}
-  lag_s: 0.75
-  continuous: {switch: 0.0001, scale: 0.1, entry: uniform}
+  threshold: {segment: -21.725226293590325, window: -29.843081064333514, continuous: -38.10658713317471}
+  lag_s: 0.5
+  continuous: {switch: 0.01, scale: 0.03, entry: start}
   normaliser: none
   window_s: 1.0
   unknown_quantile: 0.02
   chosen_by: leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and thresholds from the held-out
     scores of the folds trained on all but one performer
   train_arguments: [--model, hmm, --states, '20', --iterations, '100', --seed, '0', --topology, left-to-right,
-    --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2']
+    --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2', --emission-dof,
+    '10']
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2 / none / window 1 s
-    figures: {take_accuracy: 0.9309, takes: 188, take_right: 175, take_accuracy_raw: 0.9309, worst_class: kickLFront1Reps,
-      window_accuracy: 0.8002, window_accuracy_thresholded: 0.7915, window_false_unknown: 0.0189, segment_accuracy: 0.624,
-      segment_take_accuracy: 0.8298, segment_time_accuracy: 0.6797, segments: 242, true_boundaries: 164,
-      boundary_error_median_s: 0.2333, boundary_within_0.5s: 0.8435, continuous_false_unknown: 0.0117,
-      continuous_false_label: 0.9708, continuous_accuracy: 0.7895, continuous_accuracy_thresholded: 0.7875,
-      continuous_segment_accuracy: 0.7576, continuous_segments: 165, continuous_segment_take_accuracy: 0.7606,
-      continuous_boundary_error_median_s: 0.1333, false_unknown_takes: 0.0106, false_label_takes: 0.9787,
-      false_label_window: 0.959}
-    nested: {take_accuracy: 0.9468, takes: 188, take_right: 178, take_accuracy_raw: 0.9468, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8002, window_accuracy_thresholded: 0.7956, window_false_unknown: 0.0087, segment_accuracy: 0.6652,
-      segment_take_accuracy: 0.7979, segment_time_accuracy: 0.6921, segments: 224, true_boundaries: 164,
-      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8553, continuous_false_unknown: 0.0097,
-      continuous_false_label: 0.9785, continuous_accuracy: 0.8277, continuous_accuracy_thresholded: 0.8201,
-      continuous_segment_accuracy: 0.8118, continuous_segments: 170, continuous_segment_take_accuracy: 0.7979,
-      continuous_boundary_error_median_s: 0.0667, false_unknown_takes: 0.016, false_label_takes: 0.9734,
-      false_label_window: 0.9805}
-    candidates: [HMM-15 floor 0.03 + velocity 4x0.1, HMM-15 floor 0.03 + velocity 4x0.2, HMM-15 floor
-        0.03 + velocity 8x0.2, HMM-20 floor 0.03, HMM-20 floor 0.03 + velocity 4x0.1, HMM-20 floor 0.03
-        + velocity 4x0.2, HMM-20 floor 0.03 + velocity 8x0.1, HMM-20 floor 0.03 + velocity 8x0.2]
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10 / none / window 1 s
+    figures: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.8191, window_accuracy_thresholded: 0.8109, window_false_unknown: 0.0138, segment_accuracy: 0.7668,
+      segment_take_accuracy: 0.9787, segment_time_accuracy: 0.7982, segments: 223, true_boundaries: 164,
+      boundary_error_median_s: 0.1333, boundary_within_0.5s: 0.9466, continuous_false_unknown: 0.0138,
+      continuous_false_label: 0.9354, continuous_accuracy: 0.844, continuous_accuracy_thresholded: 0.8328,
+      continuous_segment_accuracy: 0.8698, continuous_segments: 192, continuous_segment_take_accuracy: 0.9574,
+      continuous_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
+      false_label_window: 0.9538}
+    nested: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.8129, window_accuracy_thresholded: 0.8073, window_false_unknown: 0.0097, segment_accuracy: 0.7692,
+      segment_take_accuracy: 0.9681, segment_time_accuracy: 0.7993, segments: 221, true_boundaries: 164,
+      boundary_error_median_s: 0.1333, boundary_within_0.5s: 0.9592, continuous_false_unknown: 0.0102,
+      continuous_false_label: 0.9656, continuous_accuracy: 0.841, continuous_accuracy_thresholded: 0.8313,
+      continuous_segment_accuracy: 0.8541, continuous_segments: 185, continuous_segment_take_accuracy: 0.9149,
+      continuous_boundary_error_median_s: 0.1, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
+      false_label_window: 0.9723}
+    candidates: [HMM-15 floor 0.03 + velocity 4x0.1, HMM-15 floor 0.03 + velocity 4x0.2, 'HMM-15 floor
+        0.03 + velocity 4x0.2, Student-t 10', 'HMM-15 floor 0.03 + velocity 4x0.2, Student-t 5', HMM-15
+        floor 0.03 + velocity 8x0.2, HMM-20 floor 0.03, HMM-20 floor 0.03 + velocity 4x0.1, 'HMM-20 floor
+        0.03 + velocity 4x0.1, Student-t 5', HMM-20 floor 0.03 + velocity 4x0.2, 'HMM-20 floor 0.03 +
+        velocity 4x0.2, Student-t 10', 'HMM-20 floor 0.03 + velocity 4x0.2, Student-t 20', 'HMM-20 floor
+        0.03 + velocity 4x0.2, Student-t 3', 'HMM-20 floor 0.03 + velocity 4x0.2, Student-t 5', HMM-20
+        floor 0.03 + velocity 8x0.1, HMM-20 floor 0.03 + velocity 8x0.2, 'HMM-20 floor 0.03 + velocity
+        8x0.2, Student-t 10', 'HMM-20 floor 0.03 + velocity 8x0.2, Student-t 5']
     windows: [1.0]
     iterations: 100
-    command: python -m fhmm_ros.tools.evaluate_lopo ../shared/data/hdm05 --settings hmm:20@0.03+v4x0.2
-      hmm:20@0.03+v4 hmm:15@0.03+v4 hmm:15@0.03+v4x0.2 hmm:20@0.03 --windows 1, then --settings hmm:20@0.03+v8x0.2
-      hmm:20@0.03+v8 hmm:15@0.03+v8x0.2 --merge (two runs merged)
+    command: 'evaluate_lopo --settings (17 candidates over three merged runs: the 8 of session 4 and
+      9 with Student-t scoring) --windows 1 --cache --jobs 2 --merge'
 models:
 - label: depositFloorR
   file: depositFloorR.npz
@@ -60,6 +66,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_depositFloorR_001_120.amc, HDM_bd_depositFloorR_002_120.amc, HDM_bd_depositFloorR_003_120.amc,
@@ -100,6 +107,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_elbowToKnee1RepsLelbowStart_001_120.amc, HDM_bd_elbowToKnee1RepsLelbowStart_002_120.amc,
@@ -141,6 +149,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_grabHighR_001_120.amc, HDM_bd_grabHighR_002_120.amc, HDM_bd_grabHighR_003_120.amc,
@@ -184,6 +193,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_hopBothLegs1hops_001_120.amc, HDM_bd_hopBothLegs1hops_002_120.amc, HDM_bd_hopBothLegs1hops_003_120.amc,
@@ -231,6 +241,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_jogLeftCircle4StepsRstart_001_120.amc, HDM_bd_jogLeftCircle4StepsRstart_002_120.amc,
@@ -265,6 +276,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_kickLFront1Reps_001_120.amc, HDM_bd_kickLFront1Reps_002_120.amc, HDM_bd_kickLFront1Reps_003_120.amc,
@@ -306,6 +318,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_lieDownFloor_001_120.amc, HDM_bd_lieDownFloor_002_120.amc, HDM_bd_lieDownFloor_003_120.amc,
@@ -344,6 +357,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_rotateArmsBothBackward1Reps_001_120.amc, HDM_bd_rotateArmsBothBackward1Reps_002_120.amc,
@@ -381,6 +395,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_sneak2StepsLStart_001_120.amc, HDM_bd_sneak2StepsLStart_002_120.amc, HDM_bd_sneak2StepsLStart_003_120.amc,
@@ -417,6 +432,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_squat1Reps_001_120.amc, HDM_bd_squat1Reps_002_120.amc, HDM_bd_squat1Reps_003_120.amc,
@@ -458,6 +474,7 @@ models:
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
     r_ank_pitch, r_ank_roll]
   features: {velocity_span: 4, velocity_weight: 0.2}
+  emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
     takes: [HDM_bd_throwBasketball_001_120.amc, HDM_bd_throwBasketball_002_120.amc, HDM_bd_throwBasketball_003_120.amc,
