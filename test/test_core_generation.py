@@ -3,8 +3,9 @@ from fhmm_ros.core import FactorialHMM, GaussianHMM
 from fhmm_ros.core.generation import (emit_means, end_weights, expected_generate,
                                       fixed_length_viterbi, greedy_chain_path, greedy_generate,
                                       greedy_states, joint_transmat, median_generate,
-                                      median_path, sample_generate,
-                                      stay_duration, viterbi_generate, viterbi_length_generate)
+                                      median_knots, median_path, minimum_jerk,
+                                      polyline_generate, sample_generate, stay_duration,
+                                      viterbi_generate, viterbi_length_generate)
 import numpy as np
 import pytest
 
@@ -234,3 +235,99 @@ def test_median_path_enters_each_state_when_half_the_paths_have_entered_it():
     assert np.all(np.diff(states, axis=0) >= 0)        # a left-to-right path
     X = median_generate(model, T, e)
     np.testing.assert_allclose(X, emit_means(model, states))
+
+
+# -- polyline: straight moves between the poses of the median path ------------------------------
+def brute_force_median_path(model, T, e):
+    """Each chain's posterior-median state per frame, by enumerating every joint path."""
+    paths, w = enumerate_paths(model, T, end_weights(model, e))
+    w = w / w.sum()
+    states = np.empty((T, 2), dtype=int)
+    for m in range(2):
+        for t in range(T):
+            entered = [sum(wi for p, wi in zip(paths, w) if p[t, m] >= i) for i in range(3)]
+            states[t, m] = max(i for i in range(3) if entered[i] >= 0.5)
+    return states
+
+
+def runs_of(states):
+    """(first frame, last frame, joint state) of each run of equal rows, by a plain loop."""
+    runs, first = [], 0
+    for t in range(1, len(states) + 1):
+        if t == len(states) or tuple(states[t]) != tuple(states[first]):
+            runs.append((first, t - 1, tuple(states[first])))
+            first = t
+    return runs
+
+
+def test_polyline_knots_are_the_median_runs_at_their_centre_frames():
+    model = tiny_fhmm(8)
+    T = 6
+    e = np.random.default_rng(9).uniform(size=9)
+    runs = runs_of(brute_force_median_path(model, T, e))
+    times, poses = median_knots(model, T, e)
+    assert len(times) == len(runs) > 1
+    for (a, b, s), t, pose in zip(runs, times, poses):
+        assert t == pytest.approx(0.5 * (a + b))
+        np.testing.assert_allclose(pose, model.means_[0][s[0]] + model.means_[1][s[1]])
+
+
+def test_polyline_without_minimum_jerk_is_piecewise_linear_through_the_knots():
+    model = tiny_fhmm(10)
+    T = 12
+    X, (times, poses) = polyline_generate(model, T, 'last', minjerk=0.0, return_knots=True)
+    assert X.shape == (T, 2) and len(times) >= 3
+    for t in range(T):
+        if t <= times[0]:
+            expected = poses[0]
+        elif t >= times[-1]:
+            expected = poses[-1]
+        else:
+            k = max(i for i in range(len(times)) if times[i] <= t)
+            f = (t - times[k]) / (times[k + 1] - times[k])
+            expected = poses[k] + f * (poses[k + 1] - poses[k])
+        np.testing.assert_allclose(X[t], expected, atol=1e-12)
+
+
+def test_polyline_with_full_minimum_jerk_follows_its_law_on_a_monotone_path():
+    # 1-D means rising along the chain: the polyline is a segment, progress is the pose
+    model = hand_hmm(bakis([0.6, 0.7, 0.5, 1.0]), [[0.0], [0.5], [2.0], [3.0]])
+    T = 15
+    X, (_, poses) = polyline_generate(model, T, 'last', minjerk=1.0, return_knots=True)
+    x = np.arange(T) / (T - 1)
+    law = 10 * x ** 3 - 15 * x ** 4 + 6 * x ** 5
+    np.testing.assert_allclose(X[:, 0], poses[0, 0] + (poses[-1, 0] - poses[0, 0]) * law,
+                               atol=1e-12)
+    assert X[0, 0] == 0.0 and X[-1, 0] == pytest.approx(3.0)
+
+
+def test_minimum_jerk_law_is_at_rest_at_both_ends():
+    x = np.array([0.0, 1e-6, 0.5, 1 - 1e-6, 1.0])
+    s = minimum_jerk(x)
+    assert s[0] == 0.0 and s[-1] == 1.0 and s[2] == pytest.approx(0.5)
+    assert (s[1] - s[0]) / 1e-6 < 1e-9 and (s[-1] - s[-2]) / 1e-6 < 1e-9
+
+
+def test_polyline_keeps_the_chains_in_step_on_the_joint_polyline():
+    model = tiny_fhmm(11)
+    T = 10
+    X, (times, poses) = polyline_generate(model, T, 'last', return_knots=True)
+    np.testing.assert_allclose(X[0], poses[0])
+    np.testing.assert_allclose(X[-1], model.means_[0][2] + model.means_[1][2])
+    for x in X:       # every frame lies on one of the polyline's segments
+        on = False
+        for a, b in zip(poses[:-1], poses[1:]):
+            f = np.dot(x - a, b - a) / np.dot(b - a, b - a)
+            on |= -1e-9 <= f <= 1 + 1e-9 and np.allclose(a + f * (b - a), x, atol=1e-9)
+        assert on
+
+
+def test_polyline_of_one_frame_or_one_pose_holds_the_pose():
+    model = hand_hmm(bakis([0.5, 1.0]), [[1.5], [1.5]])
+    np.testing.assert_array_equal(polyline_generate(model, 7), np.full((7, 1), 1.5))
+    assert polyline_generate(tiny_fhmm(), 1).shape == (1, 2)
+
+
+def test_polyline_rejects_a_minimum_jerk_share_outside_zero_to_one():
+    with pytest.raises(ValueError, match='minjerk'):
+        polyline_generate(tiny_fhmm(), 5, minjerk=1.5)

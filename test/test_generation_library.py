@@ -80,6 +80,21 @@ def test_every_method_gives_a_trajectory_within_the_limits(method):
     np.testing.assert_array_equal(tr.positions[0], tr.positions[1])
 
 
+def test_polyline_motions_last_the_typical_duration_within_every_limit():
+    for m in LIB:
+        tr = generate(m.model, RATE, LIB.joint_names, LOWER, UPPER, method='polyline',
+                      provenance=m.provenance)
+        Q = tr.positions
+        assert len(Q) == typical_frames(m.model, m.provenance), m.label
+        V, A, J = finite_differences(Q, RATE)
+        assert np.abs(V).max() < LIMITS['max_velocity'], m.label
+        assert np.abs(A).max() <= LIMITS['max_acceleration'] + 1e-9, m.label
+        assert np.abs(J).max() <= LIMITS['max_jerk'] + 1e-9, m.label
+        assert np.all(Q >= LOWER) and np.all(Q <= UPPER), m.label
+        np.testing.assert_array_equal(Q[0], Q[1], err_msg=m.label)
+        np.testing.assert_array_equal(Q[-1], Q[-2], err_msg=m.label)
+
+
 def test_a_library_with_stored_statistics_sets_the_duration_and_the_end(tmp_path):
     from fhmm_ros import library
     from fhmm_ros.core.durations import generation_stats, stored_end_weights

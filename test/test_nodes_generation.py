@@ -133,3 +133,16 @@ def test_method_greedy_keeps_the_papers_generation_available(generator):
     assert len(msg.points) == len(greedy_generate(LIB['squat1Reps'].model))
     times, Q, _, _ = arrays(msg)
     assert_limits(times, Q)
+
+
+@pytest.mark.parametrize('generator', [{'method': 'polyline'}], indirect=True)
+def test_method_polyline_publishes_the_cores_polyline_trajectory(generator):
+    node, probe = generator
+    from fhmm_ros.core.trajectory import generate
+    m = LIB['squat1Reps']
+    expected = generate(m.model, RATE, LIB.joint_names, LOWER, UPPER, method='polyline',
+                        provenance=m.provenance)
+    msg = perform(probe, 'squat1Reps')
+    times, Q, _, _ = arrays(msg)
+    np.testing.assert_allclose(Q, expected.positions, atol=1e-12)
+    assert_limits(times, Q)

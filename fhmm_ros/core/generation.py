@@ -28,6 +28,12 @@ forward, so the medians form a path): each state is entered when the chain has e
 with probability one half. It keeps the full means of single states (the expected output
 averages poses of different phases, which flattens a kick into a sway) and the timing of
 the conditioned chains; shaping smooths its steps.
+polyline_generate: the poses of median_path's runs (one knot per run of frames in the same
+joint state, at the run's centre frame) joined by straight segments. Progress along the
+polyline (arc length in the output space) is a mix: 1 - minjerk of it keeps the knots' times
+(piecewise linear in time), minjerk of it follows a minimum-jerk law over the T frames (at rest
+at both ends). The path goes through every pose the median path holds, in the same order, but
+moves between them instead of jumping, so shaping has less to bend.
 Probabilities are scaled at every step (forward-backward) or kept as logs (Viterbi).
 """
 from fhmm_ros.core.base import check_random_state
@@ -35,6 +41,7 @@ import numpy as np
 
 ABSORBING_ATOL = 1e-12  # a_ii above 1 - this counts as absorbing (no way out)
 MAX_FRAMES = 10000  # cap of an unbounded greedy run (5.5 min at 30 Hz)
+POLYLINE_MINJERK = 0.25   # share of polyline progress on a minimum-jerk law (docs/results.md)
 
 
 def chain_parameters(model):
@@ -287,3 +294,40 @@ def median_generate(model, n_frames, end=None, return_states=False):
     states = median_path(model, n_frames, end)
     X = emit_means(model, states)
     return (X, states) if return_states else X
+
+
+# -- a path through the poses of the median path -----------------------------------------------
+def median_knots(model, n_frames, end=None):
+    """Return (times (R,), poses (R, D)): median_path's runs, at their centre frames."""
+    states = median_path(model, n_frames, end)
+    change = np.flatnonzero(np.any(states[1:] != states[:-1], axis=1)) + 1
+    starts = np.concatenate([[0], change])
+    stops = np.concatenate([change, [len(states)]])
+    return 0.5 * (starts + stops - 1), emit_means(model, states[starts])
+
+
+def minimum_jerk(x):
+    """Return the minimum-jerk time law 10 x^3 - 15 x^4 + 6 x^5 of x in [0, 1]."""
+    x = np.asarray(x, dtype=float)
+    return x ** 3 * (10.0 - 15.0 * x + 6.0 * x * x)
+
+
+def polyline_generate(model, n_frames, end=None, minjerk=POLYLINE_MINJERK, return_knots=False):
+    """Motion (T, D) along the polyline of median_knots (module docstring); also the knots."""
+    T = _check_frames(n_frames)
+    mix = float(minjerk)
+    if not 0.0 <= mix <= 1.0:
+        raise ValueError(f'minjerk must be in [0, 1], got {minjerk!r}')
+    times, poses = median_knots(model, T, end)
+    step = np.sqrt(((poses[1:] - poses[:-1]) ** 2).sum(axis=1))
+    arc = np.concatenate([[0.0], np.cumsum(step)])        # arc length at each knot
+    if not arc[-1] > 0:                                   # one pose only: hold it
+        X = np.repeat(poses[:1], T, axis=0)
+        return (X, (times, poses)) if return_knots else X
+    t = np.arange(T, dtype=float)
+    law = minimum_jerk(t / (T - 1)) if T > 1 else np.zeros(1)
+    progress = (1.0 - mix) * np.interp(t, times, arc) + mix * arc[-1] * law
+    moving = np.concatenate([[True], step > 0])           # a repeated pose adds no length
+    X = np.stack([np.interp(progress, arc[moving], poses[moving, d])
+                  for d in range(poses.shape[1])], axis=1)
+    return (X, (times, poses)) if return_knots else X

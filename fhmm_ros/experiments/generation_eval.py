@@ -90,7 +90,7 @@ def old_default(model, rate, lower, upper, cutoff_hz=2.0, max_velocity=6.0):
 VARIANTS = {'greedy (before)': None, 'greedy': ('greedy', 'new', True),
             'viterbi': ('viterbi', 'new', True), 'expected': ('expected', 'new', True),
             'median': ('median', 'new', True), 'median, old library': ('median', 'old', True),
-            'median, unshaped': ('median', 'new', False)}
+            'median, unshaped': ('median', 'new', False), 'polyline': ('polyline', 'new', True)}
 NEW_KEYS = ('durations', 'end_states')
 
 
@@ -263,7 +263,7 @@ def markdown(results):
 
 
 def figure(data_root, cache, label, joints, path, held_out='dg',
-           variants=('greedy (before)', 'expected', 'median')):
+           variants=('greedy (before)', 'expected', 'median', 'polyline')):
     """Plot a few joints of the generated motion over the held-out takes of one fold."""
     import matplotlib
     matplotlib.use('Agg')
@@ -279,7 +279,8 @@ def figure(data_root, cache, label, joints, path, held_out='dg',
     fig, axes = plt.subplots(len(joints), 1, figsize=(7, 2.1 * len(joints)), sharex=True)
     styles = {'greedy (before)': ('tab:red', '--'), 'greedy': ('tab:red', '-'),
               'viterbi': ('tab:green', '-'), 'expected': ('tab:blue', '-'),
-              'median': ('tab:purple', '-'), 'median, unshaped': ('tab:purple', ':')}
+              'median': ('tab:purple', '-'), 'median, unshaped': ('tab:purple', ':'),
+              'polyline': ('tab:orange', '-')}
     for ax, joint in zip(np.atleast_1d(axes), joints):
         j = list(m.joint_names).index(joint)
         for k, (_, mo) in enumerate(test[label]):

@@ -5,8 +5,8 @@ Subscribes ~/command (std_msgs/String: a motion label) and publishes joint_traje
 (trajectory_msgs/JointTrajectory, remap it to /joint_trajectory_controller/joint_trajectory):
 the library's joints, one point per model frame after a lead-in. Positions come from the
 generation `method` (default 'median': the class's typical duration, chains in step; or
-'expected', 'viterbi', or the paper's 'greedy'), shaped within the joint limits with bounded
-velocity, acceleration and jerk, at rest over the first and last step; velocities and
+'polyline', 'expected', 'viterbi', or the paper's 'greedy'), shaped within the joint limits
+with bounded velocity, acceleration and jerk, at rest over the first and last step; velocities and
 accelerations are filled. Trajectories are computed once at start-up, so a command is answered
 at once. When the node has a recent joint_states message with every joint, the trajectory
 starts with a minimum-jerk move planned from that pose (at least lead_in_s long); otherwise the
