@@ -27,7 +27,7 @@
   ros__parameters:
     models_dir: ''
     robot: ''                 # '' = ROBOTIS OP3 joint limits shipped inside the package
-    method: median            # median | polyline | expected | viterbi | greedy (paper Fig. 6)
+    method: barycenter        # barycenter | median | polyline | expected | viterbi | greedy (Fig. 6)
     cutoff_hz: 0.0            # optional low-pass of the generated path before shaping
     filter_order: 4
     max_velocity: 6.0         # rad/s; points stay below 90 % of it

@@ -1,6 +1,7 @@
 """Generation: greedy paths of paper Fig. 6, timed paths on the joint chain, sampling, replay."""
 from fhmm_ros.core import FactorialHMM, GaussianHMM
-from fhmm_ros.core.generation import (emit_means, end_weights, expected_generate,
+from fhmm_ros.core.generation import (barycenter_generate, conditioned_paths, emit_means,
+                                      end_weights, expected_generate,
                                       fixed_length_viterbi, greedy_chain_path, greedy_generate,
                                       greedy_states, joint_transmat, median_generate,
                                       median_knots, median_path, minimum_jerk,
@@ -331,3 +332,43 @@ def test_polyline_of_one_frame_or_one_pose_holds_the_pose():
 def test_polyline_rejects_a_minimum_jerk_share_outside_zero_to_one():
     with pytest.raises(ValueError, match='minjerk'):
         polyline_generate(tiny_fhmm(), 5, minjerk=1.5)
+
+
+# -- barycenter: the DTW average of motions drawn under the conditioning ------------------------
+def test_conditioned_paths_are_drawn_with_their_posterior_probabilities():
+    model = tiny_fhmm(12)
+    T = 3
+    e = np.random.default_rng(13).uniform(size=9)
+    paths, w = enumerate_paths(model, T, end_weights(model, e))
+    exact = {tuple(np.ravel_multi_index(p.T, (3, 3))): wi / w.sum() for p, wi in zip(paths, w)}
+    n = 40000
+    drawn = conditioned_paths(model, T, n, e, random_state=0)
+    keys, counts = np.unique(drawn, axis=0, return_counts=True)
+    freq = {tuple(k): c / n for k, c in zip(keys, counts)}
+    assert set(freq) <= {k for k, p in exact.items() if p > 0}
+    for k, p in exact.items():     # 4.5 standard errors at most
+        assert abs(freq.get(k, 0.0) - p) <= 4.5 * np.sqrt(p * (1 - p) / n) + 1e-12, k
+
+
+def test_conditioned_paths_end_in_the_end_states_and_repeat_with_the_seed():
+    model = tiny_fhmm(14)
+    drawn = conditioned_paths(model, 6, 50, 'last', random_state=3)
+    assert drawn.shape == (50, 6) and np.all(drawn[:, -1] == 8)
+    np.testing.assert_array_equal(drawn, conditioned_paths(model, 6, 50, 'last', random_state=3))
+    with pytest.raises(ValueError, match='n_samples'):
+        conditioned_paths(model, 6, 0)
+
+
+def test_barycenter_of_a_model_with_a_single_path_is_that_path():
+    # three states without skips, three frames, ending in the last: only 0, 1, 2 is possible
+    model = hand_hmm(bakis([0.5, 0.5, 1.0]), [[0.0, 1.0], [2.0, -1.0], [5.0, 0.5]])
+    X = barycenter_generate(model, 3, 'last')
+    np.testing.assert_allclose(X, model.means_, atol=1e-12)
+
+
+def test_barycenter_has_T_frames_and_repeats_with_the_seed():
+    model = tiny_fhmm(15)
+    X = barycenter_generate(model, 9, 'last', n_samples=8, n_iter=2, random_state=4)
+    assert X.shape == (9, 2)
+    np.testing.assert_array_equal(X, barycenter_generate(model, 9, 'last', n_samples=8,
+                                                         n_iter=2, random_state=4))

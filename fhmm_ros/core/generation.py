@@ -34,14 +34,24 @@ polyline (arc length in the output space) is a mix: 1 - minjerk of it keeps the 
 (piecewise linear in time), minjerk of it follows a minimum-jerk law over the T frames (at rest
 at both ends). The path goes through every pose the median path holds, in the same order, but
 moves between them instead of jumping, so shaping has less to bend.
+barycenter_generate: the DTW barycenter (core.barycenter) of n motions drawn from the model
+under the same conditioning (each the means along a joint path of T frames sampled from the
+posterior given the end: forward from pi with transitions a_ij beta_{t+1}(j) / beta_t(i)),
+started from polyline_generate. DTW RMS is how generated motion is judged against people; the
+barycenter is the motion closest to the model's own motions in that sense, and it averages
+poses only after aligning them in time, so it keeps more of the amplitude than the expected
+output (docs/results.md). The draws use a fixed seed: the same model gives the same motion.
 Probabilities are scaled at every step (forward-backward) or kept as logs (Viterbi).
 """
+from fhmm_ros.core.barycenter import dtw_barycenter
 from fhmm_ros.core.base import check_random_state
 import numpy as np
 
 ABSORBING_ATOL = 1e-12  # a_ii above 1 - this counts as absorbing (no way out)
 MAX_FRAMES = 10000  # cap of an unbounded greedy run (5.5 min at 30 Hz)
 POLYLINE_MINJERK = 0.25   # share of polyline progress on a minimum-jerk law (docs/results.md)
+BARYCENTER_SAMPLES = 20   # conditioned motions averaged by barycenter_generate (docs/results.md)
+BARYCENTER_ITERATIONS = 3   # DBA iterations from the polyline start
 
 
 def chain_parameters(model):
@@ -209,10 +219,11 @@ def _check_frames(n_frames):
     return n
 
 
-def timed_posteriors(model, n_frames, end=None):
+def timed_messages(model, n_frames, end=None):
     """
-    Joint-state marginals (T, K) of T frames without observations, conditioned on the end.
+    Return (pi, A, alpha (T, K), beta (T, K)) of T frames without observations.
 
+    alpha_t = pi' A^t (a distribution), beta_t proportional to A^(T-1-t) e (end weights e).
     Raises ValueError when no path of T frames reaches a state of positive end weight.
     """
     T = _check_frames(n_frames)
@@ -230,6 +241,17 @@ def timed_posteriors(model, n_frames, end=None):
         if not peak > 0:
             raise ValueError(f'no path of {T} frames reaches the end states')
         beta[t] = b / peak
+    return pi, A, alpha, beta
+
+
+def timed_posteriors(model, n_frames, end=None):
+    """
+    Joint-state marginals (T, K) of T frames without observations, conditioned on the end.
+
+    Raises ValueError when no path of T frames reaches a state of positive end weight.
+    """
+    T = _check_frames(n_frames)
+    _, _, alpha, beta = timed_messages(model, T, end)
     gamma = alpha * beta
     z = gamma.sum(axis=1, keepdims=True)
     if not np.all(z > 0):
@@ -331,3 +353,33 @@ def polyline_generate(model, n_frames, end=None, minjerk=POLYLINE_MINJERK, retur
     X = np.stack([np.interp(progress, arc[moving], poses[moving, d])
                   for d in range(poses.shape[1])], axis=1)
     return (X, (times, poses)) if return_knots else X
+
+
+# -- the DTW barycenter of conditioned motions --------------------------------------------------
+def conditioned_paths(model, n_frames, n_samples, end=None, random_state=0):
+    """Return (n_samples, T) joint-state paths drawn given T frames and the end weights."""
+    T = _check_frames(n_frames)
+    n = int(n_samples)
+    if n < 1:
+        raise ValueError(f'n_samples must be >= 1, got {n_samples}')
+    rng = check_random_state(random_state)
+    pi, A, _, beta = timed_messages(model, T, end)
+    cum_start = np.cumsum(pi * beta[0])
+    paths = np.empty((n, T), dtype=int)
+    paths[:, 0] = np.searchsorted(cum_start, rng.random(n) * cum_start[-1], side='right')
+    for t in range(1, T):   # P(s_t = j | s_{t-1} = i, end) proportional to a_ij beta_t(j)
+        w = A[paths[:, t - 1]] * beta[t]
+        cum = np.cumsum(w, axis=1)
+        u = rng.random(n) * cum[:, -1]
+        paths[:, t] = (cum <= u[:, None]).sum(axis=1)
+    return np.minimum(paths, len(pi) - 1)
+
+
+def barycenter_generate(model, n_frames, end=None, n_samples=BARYCENTER_SAMPLES,
+                        n_iter=BARYCENTER_ITERATIONS, random_state=0):
+    """Return the DTW barycenter (T, D) of conditioned motions (module docstring)."""
+    T = _check_frames(n_frames)
+    paths = conditioned_paths(model, T, n_samples, end, random_state)
+    means = model.state_means()
+    start = polyline_generate(model, T, end)
+    return dtw_barycenter(start, [means[p] for p in paths], n_iter)

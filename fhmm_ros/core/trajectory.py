@@ -1,10 +1,11 @@
 """
 The generator's arrays without ROS: a model's motion made safe for a robot.
 
-A generation method of core.generation gives a path at the model rate: 'median' (the default: T
-frames, T the training takes' mean length, each chain in its posterior-median state given that
-the motion ends where the training takes end), 'expected' (the expected output under the same
-conditioning; it averages phases and flattens the motion), 'polyline' (the poses the median
+A generation method of core.generation gives a path at the model rate: 'barycenter' (the
+default: T frames, T the training takes' mean length; the DTW average of 20 motions drawn from
+the model given that it lasts T frames and ends where the training takes end), 'median' (each
+chain in its posterior-median state under the same conditioning), 'expected' (the expected
+output; it averages phases and flattens the motion), 'polyline' (the poses the median
 path holds, joined by straight moves instead of jumps), 'viterbi' (the most likely joint
 path of T frames to those ends) or 'greedy' (paper Fig. 6, its own length). The default was
 chosen by the leave-one-performer-out comparison in docs/results.md
@@ -16,13 +17,14 @@ in from the robot's current pose is a separate minimum-jerk move (lead_in_from).
 from dataclasses import dataclass
 
 from fhmm_ros.core import durations
-from fhmm_ros.core.generation import (expected_generate, greedy_generate, median_generate,
-                                      polyline_generate, viterbi_length_generate)
+from fhmm_ros.core.generation import (barycenter_generate, expected_generate, greedy_generate,
+                                      median_generate, polyline_generate,
+                                      viterbi_length_generate)
 from fhmm_ros.core.shaping import lead_in, shape
 import numpy as np
 
-METHODS = ('median', 'polyline', 'expected', 'viterbi', 'greedy')
-DEFAULT_METHOD = 'median'
+METHODS = ('barycenter', 'median', 'polyline', 'expected', 'viterbi', 'greedy')
+DEFAULT_METHOD = 'barycenter'
 LIMITS = {'max_velocity': 6.0, 'max_acceleration': 30.0, 'max_jerk': 600.0}
 
 
@@ -62,7 +64,8 @@ def path(model, method=DEFAULT_METHOD, provenance=None):
         raise ValueError(f'method must be one of {", ".join(METHODS)}, got {method!r}')
     frames, end = timing(model, provenance)
     timed = {'viterbi': viterbi_length_generate, 'median': median_generate,
-             'polyline': polyline_generate, 'expected': expected_generate}[method]
+             'polyline': polyline_generate, 'expected': expected_generate,
+             'barycenter': barycenter_generate}[method]
     try:
         return timed(model, frames, end)
     except ValueError:     # no path of that length reaches the stored ends: drop the end

@@ -90,7 +90,8 @@ def old_default(model, rate, lower, upper, cutoff_hz=2.0, max_velocity=6.0):
 VARIANTS = {'greedy (before)': None, 'greedy': ('greedy', 'new', True),
             'viterbi': ('viterbi', 'new', True), 'expected': ('expected', 'new', True),
             'median': ('median', 'new', True), 'median, old library': ('median', 'old', True),
-            'median, unshaped': ('median', 'new', False), 'polyline': ('polyline', 'new', True)}
+            'median, unshaped': ('median', 'new', False), 'polyline': ('polyline', 'new', True),
+            'barycenter': ('barycenter', 'new', True)}
 NEW_KEYS = ('durations', 'end_states')
 
 
@@ -263,7 +264,7 @@ def markdown(results):
 
 
 def figure(data_root, cache, label, joints, path, held_out='dg',
-           variants=('greedy (before)', 'expected', 'median', 'polyline')):
+           variants=('greedy (before)', 'expected', 'median', 'barycenter')):
     """Plot a few joints of the generated motion over the held-out takes of one fold."""
     import matplotlib
     matplotlib.use('Agg')
@@ -280,7 +281,7 @@ def figure(data_root, cache, label, joints, path, held_out='dg',
     styles = {'greedy (before)': ('tab:red', '--'), 'greedy': ('tab:red', '-'),
               'viterbi': ('tab:green', '-'), 'expected': ('tab:blue', '-'),
               'median': ('tab:purple', '-'), 'median, unshaped': ('tab:purple', ':'),
-              'polyline': ('tab:orange', '-')}
+              'polyline': ('tab:orange', '-'), 'barycenter': ('k', '-')}
     for ax, joint in zip(np.atleast_1d(axes), joints):
         j = list(m.joint_names).index(joint)
         for k, (_, mo) in enumerate(test[label]):

@@ -4,17 +4,17 @@ generator: perform a motion of the library on the robot.
 Subscribes ~/command (std_msgs/String: a motion label) and publishes joint_trajectory
 (trajectory_msgs/JointTrajectory, remap it to /joint_trajectory_controller/joint_trajectory):
 the library's joints, one point per model frame after a lead-in. Positions come from the
-generation `method` (default 'median': the class's typical duration, chains in step; or
-'polyline', 'expected', 'viterbi', or the paper's 'greedy'), shaped within the joint limits
-with bounded velocity, acceleration and jerk, at rest over the first and last step; velocities and
-accelerations are filled. Trajectories are computed once at start-up, so a command is answered
-at once. When the node has a recent joint_states message with every joint, the trajectory
-starts with a minimum-jerk move planned from that pose (at least lead_in_s long); otherwise the
-first point is the motion's first pose at lead_in_s. A new command replaces the trajectory
-being executed (a controller given a new trajectory abandons the old one). An unknown label is
-logged with the known ones and nothing is published. With imitate:=true the node also listens
-to recognizer/label and performs a newly recognised motion once (observe -> recognise ->
-perform).
+generation `method` (default 'barycenter': the class's typical duration, chains in step; or
+'median', 'polyline', 'expected', 'viterbi', or the paper's 'greedy'), shaped within the joint
+limits with bounded velocity, acceleration and jerk, at rest over the first and last step;
+velocities and accelerations are filled. Trajectories are computed once at start-up (several
+seconds for the default method), so a command is answered at once. When the node has a recent
+joint_states message with every joint, the trajectory starts with a minimum-jerk move planned
+from that pose (at least lead_in_s long); otherwise the first point is the motion's first pose
+at lead_in_s. A new command replaces the trajectory being executed (a controller given a new
+trajectory abandons the old one). An unknown label is logged with the known ones and nothing is
+published. With imitate:=true the node also listens to recognizer/label and performs a newly
+recognised motion once (observe -> recognise -> perform).
 """
 import time
 
@@ -71,7 +71,7 @@ class Generator(Node):
         p.declare('robot', '', 'Robot definition YAML with joint limits; empty: the OP3 file '
                   'shipped with fhmm_ros', read_only=True)
         p.declare('method', DEFAULT_METHOD, f'Generation method: {" | ".join(METHODS)} '
-                  '(median: typical duration, chains in step; greedy: paper Fig. 6)',
+                  '(barycenter: typical duration, chains in step; greedy: paper Fig. 6)',
                   read_only=True, choices=METHODS)
         p.declare('cutoff_hz', 0.0, 'Cut-off of a zero-phase Butterworth low-pass applied to '
                   'the generated path before shaping (0: none)', read_only=True, low=0.0,
