@@ -183,6 +183,20 @@ def test_unseen_performer_figures_beat_what_the_old_default_gives(fold):
 
 
 @pytest.mark.slow
+def test_student_t_scoring_recognises_more_of_an_unseen_performers_takes(fold):
+    """Scoring frames by a Student-t beats the fitted Gaussians on the held-out performer."""
+    lib, test = fold['lib'], fold['test']
+    truth = np.array([lib.labels.index(t[0]) for t in test])
+    right = {}
+    for dof in (None, 10.0):
+        scores = lopo.take_scores(lib.scored_by(Emission(dof)), test)
+        right[dof] = int(np.sum(np.argmax(scores, axis=1) == truth))
+    print(f'\nLOPO dg, {SMALL.name} x{SMALL.iterations}: takes right, Gaussian {right[None]}, '
+          f'Student-t 10 {right[10.0]} of {len(test)}')
+    assert right[10.0] >= 0.88 * len(test) and right[10.0] >= right[None] + 3
+
+
+@pytest.mark.slow
 def test_continuous_mode_cuts_an_unseen_performers_stream_where_takes_change(fold):
     """Label-change cuts of the switching filter beat today's segment mode (labels) cuts."""
     lib, test = fold['lib'], fold['test']
