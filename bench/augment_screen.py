@@ -11,10 +11,12 @@ performer's whole takes labelled right (score per frame, model start states, as 
 and a cheap window proxy: 1 s windows (30 frames, every 3 frames, from 1 s into each take, a
 uniform start over states) whose best model is the take's class. The baseline (no
 augmentation) is trained with the same EM seeds in the same run; seeds move the figures by
-several takes, so compare sums over --seeds.
+several takes, so compare sums over --seeds. Copies shorter than the states are dropped;
+with --symmetric a take's copy at speed s is kept only if its copy at max(s, 1/s) is long
+enough, so that short takes do not get slower copies without the matching faster ones.
 Usage: python bench/augment_screen.py ../shared/data/hdm05 --speeds 0.8 0.9 1.1 1.25
 [--amplitudes 0.9 1.1] [--offsets 0.05 0.05] [--velocity-span 8] [--seeds 0 1 2]
-[--jobs 1] [--takes-cache PKL]
+[--symmetric] [--jobs 1] [--takes-cache PKL]
 """
 import argparse
 import os
@@ -66,6 +68,13 @@ def shifted(X, sigma, rng):
     return X + rng.normal(0.0, sigma, X.shape[1])
 
 
+def kept_speeds(n_frames, speeds, need, symmetric):
+    """Return the speeds whose copy (and, if symmetric, its reciprocal's) has need frames."""
+    def frames(s):
+        return int(round((n_frames - 1) / s)) + 1
+    return [s for s in speeds if frames(max(s, 1 / s) if symmetric else s) >= need]
+
+
 def augmented(X, speeds, amplitudes, offsets=(), rng=None):
     """Return the take and its augmented copies."""
     return [X] + [resample(X, s) for s in speeds] + [scaled(X, a) for a in amplitudes] + \
@@ -90,7 +99,7 @@ def windows_right(models, labels, Y, label):
     return int(np.sum(guess == label)), len(starts)
 
 
-def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=()):
+def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=(), symmetric=False):
     """Train on every performer but `test`; return (takes right, takes, windows right, n)."""
     train = [t for t in takes if t[2] != test]
     rng = np.random.default_rng([seed, 7])
@@ -98,7 +107,8 @@ def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=()):
     models = []
     for k, label in enumerate(labels):
         seqs = [features.transform(Z, RATE_HZ) for t in train if t[0] == label
-                for Z in augmented(t[3], speeds, amplitudes, offsets, rng)]
+                for Z in augmented(t[3], kept_speeds(len(t[3]), speeds, spec['n_states'],
+                                                     symmetric), amplitudes, offsets, rng)]
         with warnings.catch_warnings(), np.errstate(all='ignore'):
             warnings.simplefilter('ignore')
             model = make_model(spec, iterations=100, seed=seed * 100 + 1000 + k)
@@ -117,10 +127,11 @@ def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=()):
     return right, counted, windows, n_windows
 
 
-def screen(takes, features, spec, speeds, amplitudes, seed, jobs, offsets=()):
+def screen(takes, features, spec, speeds, amplitudes, seed, jobs, offsets=(), symmetric=False):
     """Return (takes right, takes, windows right, windows) summed over the LOPO folds."""
     out = Parallel(n_jobs=jobs)(delayed(fold)(takes, who, features, spec, speeds, amplitudes,
-                                              seed, offsets) for who in lopo.performers(takes))
+                                              seed, offsets, symmetric)
+                                for who in lopo.performers(takes))
     return tuple(int(sum(r[i] for r in out)) for i in range(4))
 
 
@@ -132,6 +143,8 @@ def main(argv=None):
     p.add_argument('--amplitudes', type=float, nargs='*', default=[])
     p.add_argument('--offsets', type=float, nargs='*', default=[], metavar='SIGMA',
                    help='one copy per value with a random pose offset (rad)')
+    p.add_argument('--symmetric', action='store_true',
+                   help='keep speed s of a take only if its copy at max(s, 1/s) is long enough')
     p.add_argument('--states', type=int, default=20)
     p.add_argument('--min-covar', type=float, default=0.03)
     p.add_argument('--velocity-span', type=int, default=4)
@@ -151,7 +164,7 @@ def main(argv=None):
     spec = {'family': 'hmm', 'n_states': args.states, 'topology': 'left-to-right',
             'min_covar': args.min_covar}
     aug = ' '.join([f's{s:g}' for s in args.speeds] + [f'a{a:g}' for a in args.amplitudes] +
-                   [f'o{o:g}' for o in args.offsets])
+                   [f'o{o:g}' for o in args.offsets]) + (' symmetric' if args.symmetric else '')
     variants = ([('none', [], [], [])] if not args.no_baseline else []) + \
         [(aug, args.speeds, args.amplitudes, args.offsets)]
     print(f'{features.describe()}, HMM-{args.states} floor {args.min_covar:g}, '
@@ -160,7 +173,8 @@ def main(argv=None):
     for seed in args.seeds:
         for name, speeds, amplitudes, offsets in variants:
             start = time.perf_counter()
-            r = screen(takes, features, spec, speeds, amplitudes, seed, args.jobs, offsets)
+            r = screen(takes, features, spec, speeds, amplitudes, seed, args.jobs, offsets,
+                       args.symmetric)
             sums[name] = [a + b for a, b in zip(sums.get(name, [0] * 4), r)]
             print(f'seed {seed} {name:28s} takes {r[0]}/{r[1]}  windows {r[2]}/{r[3]}  '
                   f'{time.perf_counter() - start:.0f} s', flush=True)
