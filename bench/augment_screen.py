@@ -6,7 +6,9 @@ augmented copies of every TRAINING take: replayed at other tempos (--speeds: lin
 interpolation of the 30 Hz angles at frame times i x speed, before the velocity features, so
 velocities scale with the speed), with its deviation from its own first frame scaled
 (--amplitudes), or shifted by a constant pose offset, each joint's drawn N(0, sigma^2)
-(--offsets: one copy per value, a fresh draw per take and copy). It then counts the held-out
+(--offsets: one copy per value, a fresh draw per take and copy), or time-warped (--warps:
+one copy per value sigma, the log speed drawn N(0, sigma^2) at 4 knots over the take and
+interpolated between them, the duration kept). It then counts the held-out
 performer's whole takes labelled right (score per frame, model start states, as `classify`)
 and a cheap window proxy: 1 s windows (30 frames, every 3 frames, from 1 s into each take, a
 uniform start over states) whose best model is the take's class. The baseline (no
@@ -15,7 +17,7 @@ several takes, so compare sums over --seeds. Copies shorter than the states are 
 with --symmetric a take's copy at speed s is kept only if its copy at max(s, 1/s) is long
 enough, so that short takes do not get slower copies without the matching faster ones.
 Usage: python bench/augment_screen.py ../shared/data/hdm05 --speeds 0.8 0.9 1.1 1.25
-[--amplitudes 0.9 1.1] [--offsets 0.05 0.05] [--velocity-span 8] [--seeds 0 1 2]
+[--amplitudes 0.9 1.1] [--offsets 0.05 0.05] [--warps 0.2 0.2] [--velocity-span 8] [--seeds 0 1 2]
 [--symmetric] [--jobs 1] [--takes-cache PKL]
 """
 import argparse
@@ -68,6 +70,19 @@ def shifted(X, sigma, rng):
     return X + rng.normal(0.0, sigma, X.shape[1])
 
 
+def warped(X, sigma, rng, knots=4):
+    """Return X replayed at a smoothly varying speed (log speed N(0, sigma^2) at the knots)."""
+    last = len(X) - 1
+    log_speed = np.interp(np.linspace(0, knots - 1, last), np.arange(knots),
+                          rng.normal(0.0, sigma, knots))
+    steps = np.exp(log_speed)
+    t = np.concatenate([[0.0], np.cumsum(steps * last / steps.sum())])
+    i0 = np.minimum(np.floor(t).astype(int), last)
+    i1 = np.minimum(i0 + 1, last)
+    f = (t - i0)[:, None]
+    return (1.0 - f) * X[i0] + f * X[i1]
+
+
 def kept_speeds(n_frames, speeds, need, symmetric):
     """Return the speeds whose copy (and, if symmetric, its reciprocal's) has need frames."""
     def frames(s):
@@ -75,10 +90,10 @@ def kept_speeds(n_frames, speeds, need, symmetric):
     return [s for s in speeds if frames(max(s, 1 / s) if symmetric else s) >= need]
 
 
-def augmented(X, speeds, amplitudes, offsets=(), rng=None):
+def augmented(X, speeds, amplitudes, offsets=(), rng=None, warps=()):
     """Return the take and its augmented copies."""
     return [X] + [resample(X, s) for s in speeds] + [scaled(X, a) for a in amplitudes] + \
-        [shifted(X, s, rng) for s in offsets]
+        [shifted(X, s, rng) for s in offsets] + [warped(X, s, rng) for s in warps]
 
 
 def windows_right(models, labels, Y, label):
@@ -99,7 +114,8 @@ def windows_right(models, labels, Y, label):
     return int(np.sum(guess == label)), len(starts)
 
 
-def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=(), symmetric=False):
+def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=(), symmetric=False,
+         warps=()):
     """Train on every performer but `test`; return (takes right, takes, windows right, n)."""
     train = [t for t in takes if t[2] != test]
     rng = np.random.default_rng([seed, 7])
@@ -108,7 +124,8 @@ def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=(), symm
     for k, label in enumerate(labels):
         seqs = [features.transform(Z, RATE_HZ) for t in train if t[0] == label
                 for Z in augmented(t[3], kept_speeds(len(t[3]), speeds, spec['n_states'],
-                                                     symmetric), amplitudes, offsets, rng)]
+                                                     symmetric), amplitudes, offsets, rng,
+                                   warps)]
         with warnings.catch_warnings(), np.errstate(all='ignore'):
             warnings.simplefilter('ignore')
             model = make_model(spec, iterations=100, seed=seed * 100 + 1000 + k)
@@ -127,10 +144,11 @@ def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=(), symm
     return right, counted, windows, n_windows
 
 
-def screen(takes, features, spec, speeds, amplitudes, seed, jobs, offsets=(), symmetric=False):
+def screen(takes, features, spec, speeds, amplitudes, seed, jobs, offsets=(), symmetric=False,
+           warps=()):
     """Return (takes right, takes, windows right, windows) summed over the LOPO folds."""
     out = Parallel(n_jobs=jobs)(delayed(fold)(takes, who, features, spec, speeds, amplitudes,
-                                              seed, offsets, symmetric)
+                                              seed, offsets, symmetric, warps)
                                 for who in lopo.performers(takes))
     return tuple(int(sum(r[i] for r in out)) for i in range(4))
 
@@ -143,6 +161,8 @@ def main(argv=None):
     p.add_argument('--amplitudes', type=float, nargs='*', default=[])
     p.add_argument('--offsets', type=float, nargs='*', default=[], metavar='SIGMA',
                    help='one copy per value with a random pose offset (rad)')
+    p.add_argument('--warps', type=float, nargs='*', default=[], metavar='SIGMA',
+                   help='one time-warped copy per value (log-speed spread)')
     p.add_argument('--symmetric', action='store_true',
                    help='keep speed s of a take only if its copy at max(s, 1/s) is long enough')
     p.add_argument('--states', type=int, default=20)
@@ -155,8 +175,8 @@ def main(argv=None):
     p.add_argument('--no-baseline', action='store_true',
                    help='skip the unaugmented runs (e.g. when screened already)')
     args = p.parse_args(argv)
-    if not (args.speeds or args.amplitudes or args.offsets):
-        p.error('give --speeds, --amplitudes and/or --offsets')
+    if not (args.speeds or args.amplitudes or args.offsets or args.warps):
+        p.error('give --speeds, --amplitudes, --offsets and/or --warps')
     if any(s <= 0 for s in args.speeds):
         p.error('speeds must be positive')
     takes = load(args.data, args.takes_cache)
@@ -164,17 +184,18 @@ def main(argv=None):
     spec = {'family': 'hmm', 'n_states': args.states, 'topology': 'left-to-right',
             'min_covar': args.min_covar}
     aug = ' '.join([f's{s:g}' for s in args.speeds] + [f'a{a:g}' for a in args.amplitudes] +
-                   [f'o{o:g}' for o in args.offsets]) + (' symmetric' if args.symmetric else '')
-    variants = ([('none', [], [], [])] if not args.no_baseline else []) + \
-        [(aug, args.speeds, args.amplitudes, args.offsets)]
+                   [f'o{o:g}' for o in args.offsets] + [f'w{w:g}' for w in args.warps]) + \
+        (' symmetric' if args.symmetric else '')
+    variants = ([('none', [], [], [], [])] if not args.no_baseline else []) + \
+        [(aug, args.speeds, args.amplitudes, args.offsets, args.warps)]
     print(f'{features.describe()}, HMM-{args.states} floor {args.min_covar:g}, '
           f'{len(takes)} takes', flush=True)
     sums = {}
     for seed in args.seeds:
-        for name, speeds, amplitudes, offsets in variants:
+        for name, speeds, amplitudes, offsets, warps in variants:
             start = time.perf_counter()
             r = screen(takes, features, spec, speeds, amplitudes, seed, args.jobs, offsets,
-                       args.symmetric)
+                       args.symmetric, warps)
             sums[name] = [a + b for a, b in zip(sums.get(name, [0] * 4), r)]
             print(f'seed {seed} {name:28s} takes {r[0]}/{r[1]}  windows {r[2]}/{r[3]}  '
                   f'{time.perf_counter() - start:.0f} s', flush=True)
