@@ -13,12 +13,15 @@ performer's whole takes labelled right (score per frame, model start states, as 
 and a cheap window proxy: 1 s windows (30 frames, every 3 frames, from 1 s into each take, a
 uniform start over states) whose best model is the take's class. The baseline (no
 augmentation) is trained with the same EM seeds in the same run; seeds move the figures by
-several takes, so compare sums over --seeds. Copies shorter than the states are dropped;
-with --symmetric a take's copy at speed s is kept only if its copy at max(s, 1/s) is long
-enough, so that short takes do not get slower copies without the matching faster ones.
+several takes, so compare sums over --seeds. With --dof N frames are scored as recognition
+scores them with a Student-t of N degrees per joint (the fitted mean, the fitted variance as
+its squared scale; computed here from the models' state means and variances). Copies
+shorter than the states are dropped; with --symmetric a take's copy at speed s is kept only
+if its copy at max(s, 1/s) is long enough, so that short takes do not get slower copies
+without the matching faster ones.
 Usage: python bench/augment_screen.py ../shared/data/hdm05 --speeds 0.8 0.9 1.1 1.25
 [--amplitudes 0.9 1.1] [--offsets 0.05 0.05] [--warps 0.2 0.2] [--velocity-span 8] [--seeds 0 1 2]
-[--symmetric] [--jobs 1] [--takes-cache PKL]
+[--symmetric] [--dof 10] [--jobs 1] [--takes-cache PKL]
 """
 import argparse
 import os
@@ -32,7 +35,7 @@ from fhmm_ros.experiments import lopo
 from fhmm_ros.training.fit import make_model
 from joblib import delayed, Parallel
 import numpy as np
-from scipy.special import logsumexp
+from scipy.special import gammaln, logsumexp
 
 RATE_HZ = 30.0
 WINDOW, STEP, START = 30, 3, 30     # frames: 1 s windows every 0.1 s from 1 s into a take
@@ -96,14 +99,34 @@ def augmented(X, speeds, amplitudes, offsets=(), rng=None, warps=()):
         [shifted(X, s, rng) for s in offsets] + [warped(X, s, rng) for s in warps]
 
 
-def windows_right(models, labels, Y, label):
+def log_densities(model, Y, dof=None):
+    """Return (T, K) frame log-densities: the model's Gaussians, or per-joint Student-t."""
+    if dof is None:
+        return model.log_emissions(Y)
+    mu, var = model.state_means(), model.state_covars()
+    const = Y.shape[1] * (gammaln((dof + 1) / 2) - gammaln(dof / 2) - 0.5 * np.log(dof * np.pi))
+    z2 = (Y[:, None, :] - mu[None]) ** 2 / (dof * var[None])
+    return const - 0.5 * np.log(var).sum(-1)[None] - 0.5 * (dof + 1) * np.log1p(z2).sum(-1)
+
+
+def log_likelihood(model, E):
+    """Return log P(take) from its (T, K) log-densities: the forward recursion."""
+    (pi,), (A,) = model.chain_parameters()
+    with np.errstate(divide='ignore'):
+        log_a, alpha = np.log(A), np.log(pi) + E[0]
+    for e in E[1:]:
+        alpha = logsumexp(alpha[:, None] + log_a, axis=0) + e
+    return logsumexp(alpha)
+
+
+def windows_right(models, labels, Y, label, dof=None):
     """Return (right, counted) over the take's 1 s windows, uniform start over states."""
     starts = np.arange(START, len(Y) - WINDOW + 1, STEP)
     if not len(starts):
         return 0, 0
     scores = []
     for m in models:
-        E = m.log_emissions(Y)
+        E = log_densities(m, Y, dof)
         (_,), (A,) = m.chain_parameters()
         log_a = np.log(np.maximum(A, 1e-300))
         alpha = E[starts] - np.log(E.shape[1])      # forward recursion, all windows at once
@@ -115,7 +138,7 @@ def windows_right(models, labels, Y, label):
 
 
 def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=(), symmetric=False,
-         warps=()):
+         warps=(), dof=None):
     """Train on every performer but `test`; return (takes right, takes, windows right, n)."""
     train = [t for t in takes if t[2] != test]
     rng = np.random.default_rng([seed, 7])
@@ -137,18 +160,22 @@ def fold(takes, test, features, spec, speeds, amplitudes, seed, offsets=(), symm
             continue
         Y = features.transform(X, RATE_HZ)
         with np.errstate(all='ignore'):
-            best = labels[int(np.argmax([m.score(Y) / len(Y) for m in models]))]
-            a, b = windows_right(models, labels, Y, label)
+            if dof is None:
+                scores = [m.score(Y) for m in models]
+            else:
+                scores = [log_likelihood(m, log_densities(m, Y, dof)) for m in models]
+            best = labels[int(np.argmax(scores))]
+            a, b = windows_right(models, labels, Y, label, dof)
         right, counted = right + (best == label), counted + 1
         windows, n_windows = windows + a, n_windows + b
     return right, counted, windows, n_windows
 
 
 def screen(takes, features, spec, speeds, amplitudes, seed, jobs, offsets=(), symmetric=False,
-           warps=()):
+           warps=(), dof=None):
     """Return (takes right, takes, windows right, windows) summed over the LOPO folds."""
     out = Parallel(n_jobs=jobs)(delayed(fold)(takes, who, features, spec, speeds, amplitudes,
-                                              seed, offsets, symmetric, warps)
+                                              seed, offsets, symmetric, warps, dof)
                                 for who in lopo.performers(takes))
     return tuple(int(sum(r[i] for r in out)) for i in range(4))
 
@@ -165,6 +192,7 @@ def main(argv=None):
                    help='one time-warped copy per value (log-speed spread)')
     p.add_argument('--symmetric', action='store_true',
                    help='keep speed s of a take only if its copy at max(s, 1/s) is long enough')
+    p.add_argument('--dof', type=float, help='score frames by a Student-t of DOF degrees')
     p.add_argument('--states', type=int, default=20)
     p.add_argument('--min-covar', type=float, default=0.03)
     p.add_argument('--velocity-span', type=int, default=4)
@@ -188,14 +216,15 @@ def main(argv=None):
         (' symmetric' if args.symmetric else '')
     variants = ([('none', [], [], [], [])] if not args.no_baseline else []) + \
         [(aug, args.speeds, args.amplitudes, args.offsets, args.warps)]
-    print(f'{features.describe()}, HMM-{args.states} floor {args.min_covar:g}, '
+    scoring = 'Gaussian' if args.dof is None else f'Student-t {args.dof:g} dof'
+    print(f'{features.describe()}, HMM-{args.states} floor {args.min_covar:g}, {scoring}, '
           f'{len(takes)} takes', flush=True)
     sums = {}
     for seed in args.seeds:
         for name, speeds, amplitudes, offsets, warps in variants:
             start = time.perf_counter()
             r = screen(takes, features, spec, speeds, amplitudes, seed, args.jobs, offsets,
-                       args.symmetric, warps)
+                       args.symmetric, warps, args.dof)
             sums[name] = [a + b for a, b in zip(sums.get(name, [0] * 4), r)]
             print(f'seed {seed} {name:28s} takes {r[0]}/{r[1]}  windows {r[2]}/{r[3]}  '
                   f'{time.perf_counter() - start:.0f} s', flush=True)
