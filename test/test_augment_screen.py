@@ -1,9 +1,11 @@
-"""The augmentation screen's copies of a take (bench/augment_screen.py) against np.interp."""
+"""The augmentation screen (bench/augment_screen.py): its copies of a take and its scoring."""
 import importlib.util
 import pathlib
 
+from fhmm_ros.training.fit import make_model
 import numpy as np
 import pytest
+from scipy.stats import t as student_t
 
 SCRIPT = pathlib.Path(__file__).resolve().parents[1] / 'bench' / 'augment_screen.py'
 
@@ -60,3 +62,25 @@ def test_symmetric_keeps_a_slow_copy_only_when_its_fast_twin_is_long_enough(scre
     assert screen.kept_speeds(22, speeds, 20, False) == [0.8, 0.9, 1.1]
     assert screen.kept_speeds(22, speeds, 20, True) == [0.9, 1.1]
     assert screen.kept_speeds(60, speeds, 20, True) == speeds
+
+
+def small_model(rng):
+    seqs = [rng.normal(size=(40, 3)).cumsum(axis=0) * 0.1 for _ in range(3)]
+    model = make_model({'family': 'hmm', 'n_states': 5, 'topology': 'left-to-right',
+                        'min_covar': 0.03}, iterations=5, seed=0)
+    model.fit(seqs)
+    return model, seqs[0]
+
+
+def test_student_t_densities_equal_scipy_per_joint_product(screen):
+    model, Y = small_model(np.random.default_rng(4))
+    mu, var = model.state_means(), model.state_covars()
+    oracle = np.array([[student_t.logpdf(y, 10, loc=mu[k], scale=np.sqrt(var[k])).sum()
+                        for k in range(len(mu))] for y in Y])
+    np.testing.assert_allclose(screen.log_densities(model, Y, 10.0), oracle, atol=1e-10)
+
+
+def test_forward_of_the_gaussian_densities_equals_the_model_score(screen):
+    model, Y = small_model(np.random.default_rng(6))
+    assert screen.log_likelihood(model, screen.log_densities(model, Y)) == \
+        pytest.approx(model.score(Y), abs=1e-9)
