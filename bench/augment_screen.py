@@ -15,7 +15,7 @@ uniform start over states) whose best model is the take's class. The baseline (n
 augmentation) is trained with the same EM seeds in the same run; seeds move the figures by
 several takes, so compare sums over --seeds. With --dof N frames are scored as recognition
 scores them with a Student-t of N degrees per joint (the fitted mean, the fitted variance as
-its squared scale; computed here from the models' state means and variances). Copies
+its squared scale: fhmm_ros.core.scoring). Copies
 shorter than the states are dropped; with --symmetric a take's copy at speed s is kept only
 if its copy at max(s, 1/s) is long enough, so that short takes do not get slower copies
 without the matching faster ones.
@@ -31,11 +31,12 @@ import time
 import warnings
 
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.scoring import Emission
 from fhmm_ros.experiments import lopo
 from fhmm_ros.training.fit import make_model
 from joblib import delayed, Parallel
 import numpy as np
-from scipy.special import gammaln, logsumexp
+from scipy.special import logsumexp
 
 RATE_HZ = 30.0
 WINDOW, STEP, START = 30, 3, 30     # frames: 1 s windows every 0.1 s from 1 s into a take
@@ -100,13 +101,10 @@ def augmented(X, speeds, amplitudes, offsets=(), rng=None, warps=()):
 
 
 def log_densities(model, Y, dof=None):
-    """Return (T, K) frame log-densities: the model's Gaussians, or per-joint Student-t."""
+    """Return (T, K) frame log-densities: the model's Gaussians, or recognition's Student-t."""
     if dof is None:
         return model.log_emissions(Y)
-    mu, var = model.state_means(), model.state_covars()
-    const = Y.shape[1] * (gammaln((dof + 1) / 2) - gammaln(dof / 2) - 0.5 * np.log(dof * np.pi))
-    z2 = (Y[:, None, :] - mu[None]) ** 2 / (dof * var[None])
-    return const - 0.5 * np.log(var).sum(-1)[None] - 0.5 * (dof + 1) * np.log1p(z2).sum(-1)
+    return Emission(dof).log_densities(Y, model.state_means(), model.state_covars())
 
 
 def log_likelihood(model, E):
