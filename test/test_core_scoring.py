@@ -105,8 +105,10 @@ def test_emission_records_round_trip_and_the_gaussian_writes_none():
     assert Emission().to_record() is None and Emission.from_record(None) == Emission()
     assert Emission.from_record({'family': 'gaussian'}).gaussian
     assert Emission.from_record(T5.to_record()) == T5
-    with pytest.raises(ValueError):
-        Emission(0.0)
+    for bad in (0.0, -1.0, float('inf'), float('nan'), 'five', True, [5]):
+        with pytest.raises(ValueError):
+            Emission(bad)
+    assert Emission('5').dof == 5.0
 
 
 def test_bad_input_gets_the_models_own_error():

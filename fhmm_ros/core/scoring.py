@@ -37,10 +37,14 @@ class Emission:
 
     def __post_init__(self):
         if self.dof is not None:
-            if isinstance(self.dof, bool) or not (np.isfinite(self.dof) and self.dof > 0):
+            try:
+                dof = float(self.dof)
+            except (TypeError, ValueError):
+                dof = math.nan
+            if isinstance(self.dof, bool) or not (math.isfinite(dof) and dof > 0):
                 raise ValueError(f'dof must be a positive number (or None: Gaussian), got '
                                  f'{self.dof!r}')
-            object.__setattr__(self, 'dof', float(self.dof))
+            object.__setattr__(self, 'dof', dof)
 
     @property
     def gaussian(self):
