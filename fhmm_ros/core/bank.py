@@ -66,10 +66,11 @@ class _Group:
         if self.emission is not None:     # per-joint terms of all G*K states, stacked
             self.terms = self.emission.terms(np.concatenate([m.state_means() for m in models]),
                                              np.concatenate([m.state_covars() for m in models]))
-        terms = [_emission_terms(m) for m in models]
-        # [precision | -2 precision * mean] (G*K, 2D): one product gives the quadratic form.
-        self.coef = np.concatenate([np.hstack([t[0], -2.0 * t[1]]) for t in terms])
-        self.const = np.concatenate([t[2] for t in terms])    # (G*K,)
+        else:
+            terms = [_emission_terms(m) for m in models]
+            # [precision | -2 precision * mean] (G*K, 2D): one product gives the quadratic form
+            self.coef = np.concatenate([np.hstack([t[0], -2.0 * t[1]]) for t in terms])
+            self.const = np.concatenate([t[2] for t in terms])    # (G*K,)
         params = [m.chain_parameters() for m in models]
         self.transmats = [np.stack([p[1][c] for p in params]) for c in range(len(self.sizes))]
         if entry == 'uniform':

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import math
 
 from fhmm_ros.core import _checks, chains
-from fhmm_ros.core.emissions import LOG_2PI
+from fhmm_ros.core.emissions import log_gaussian_diag
 import numpy as np
 
 RECORD = 'emission'      # the key of a model entry's emission in a library index
@@ -76,33 +76,30 @@ class Emission:
             raise ValueError(f'emission {record!r}: a student_t needs a positive dof') from err
 
     def terms(self, means, covars):
-        """Precompute what log_densities needs of states (K, D) mean / variance."""
-        means, covars = np.asarray(means, float), np.asarray(covars, float)
-        D = means.shape[1]
+        """Precompute the Student-t's per-state terms of states (K, D) mean / variance."""
         if self.gaussian:
-            return means, 1.0 / covars, -0.5 * (D * LOG_2PI + np.log(covars).sum(-1))
+            raise ValueError('the Gaussian needs no terms: core.emissions scores it')
+        means, covars = np.asarray(means, float), np.asarray(covars, float)
         nu = self.dof
-        const = D * (math.lgamma((nu + 1) / 2) - math.lgamma(nu / 2)
-                     - 0.5 * math.log(nu * math.pi))
+        const = means.shape[1] * (math.lgamma((nu + 1) / 2) - math.lgamma(nu / 2)
+                                  - 0.5 * math.log(nu * math.pi))
         return means, 1.0 / (nu * covars), const - 0.5 * np.log(covars).sum(-1)
 
     def log_densities(self, X, means, covars, terms=None):
         """Return (T, K) log-densities of frames X (T, D) under states (K, D) mean / variance."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
+        if self.gaussian:
+            return log_gaussian_diag(X, np.asarray(means, float), np.asarray(covars, float))
         means, scaled, const = self.terms(means, covars) if terms is None else terms
         z2 = (X[:, None, :] - means[None]) ** 2 * scaled[None]
-        if self.gaussian:
-            return const - 0.5 * z2.sum(-1)
         return const - 0.5 * (self.dof + 1) * np.log1p(z2).sum(-1)
 
     def frame_log_densities(self, y, terms):
-        """Return (K,) log-densities of one frame y (D,) from terms(): the live path."""
+        """Return the Student-t's (K,) log-densities of one frame y (D,): the live path."""
         means, scaled, const = terms
         z = np.subtract(y, means)
         z *= z
         z *= scaled
-        if self.gaussian:
-            return const - 0.5 * z.sum(axis=1)
         np.log1p(z, out=z)
         return const - (0.5 * (self.dof + 1)) * z.sum(axis=1)
 
