@@ -1,6 +1,6 @@
 """A bank of models scores each model exactly as the single-model online scorers do."""
 from fhmm_ros.core import FactorialHMM, GaussianHMM
-from fhmm_ros.core.bank import BankScorer
+from fhmm_ros.core.bank import BankScorer, MultiWindowScorer
 from fhmm_ros.core.online import frame_log_densities, SegmentScorer, WindowScorer
 import numpy as np
 import pytest
@@ -40,6 +40,40 @@ def test_bank_window_scores_equal_each_model_alone(library):
         expected = [s.update(frame_log_densities(m, y)) for s, m in zip(singles, models)]
         np.testing.assert_allclose(log_p, [e[0] for e in expected], rtol=1e-10)
         assert {e[1] for e in expected} == {n}
+
+
+def test_several_windows_score_the_mean_of_each_windows_score_per_frame(library):
+    models, X = library
+    multi = MultiWindowScorer(models, [9, 24], n_filters=3)
+    short, long = (BankScorer(models, window=w, n_filters=3) for w in (9, 24))
+    for k, y in enumerate(X):
+        value, frames = multi.update(y)
+        (a, na), (b, nb) = short.update(y), long.update(y)
+        assert frames == nb == min(k + 1, frames) and nb >= na
+        np.testing.assert_allclose(value / frames, (a / na + b / nb) / 2, rtol=1e-12)
+    multi.reset()
+    value, frames = multi.update(X[0])
+    assert frames == 1        # a new stream: both windows hold one frame, entered anywhere
+    np.testing.assert_allclose(value, BankScorer(models, window=9).update(X[0])[0],
+                               rtol=1e-12)
+
+
+def test_one_window_of_a_multi_window_scorer_is_that_bank_exactly(library):
+    models, X = library
+    multi, bank = MultiWindowScorer(models, [16]), BankScorer(models, window=16)
+    for y in X:
+        (a, na), (b, nb) = multi.update(y), bank.update(y)
+        assert na == nb and np.array_equal(a, b)
+    with pytest.raises(ValueError, match='windows'):
+        MultiWindowScorer(models, [])
+
+
+def test_densities_given_to_a_bank_are_those_it_would_compute(library):
+    models, X = library
+    given, own = BankScorer(models, window=12), BankScorer(models, window=12)
+    for y in X:
+        (a, _), (b, _) = given.update(y, own.group_densities(y)), own.update(y)
+        assert np.array_equal(a, b)
 
 
 def test_bank_reset_starts_a_new_segment(library):

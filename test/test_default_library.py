@@ -29,6 +29,7 @@ def test_default_library_carries_the_calibration_and_how_it_was_chosen():
     s, lib = default_settings(), load_library()
     record = lib.records[RECORD]
     assert record['window_s'] == s['recognition']['window_s']
+    assert record['window_scales'] == s['recognition'].get('window_scales', [1.0])
     assert record['normaliser'] == s['recognition']['normaliser']
     assert set(record['offsets']) == set(lib.labels)
     assert set(record['threshold']) == {'window', 'segment', 'continuous'}
@@ -50,6 +51,7 @@ def test_shipped_config_leaves_window_and_threshold_to_the_library(ros_with_conf
     try:
         record = load_library().records[RECORD]
         assert node.window_s == pytest.approx(record['window_s'])
+        assert node.engine.window_scales == tuple(record.get('window_scales', [1.0]))
         assert node.engine.threshold == pytest.approx(record['threshold']['window'])
     finally:
         node.destroy_node()

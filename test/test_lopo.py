@@ -33,6 +33,16 @@ def test_performer_and_settings_parsing():
         s.train_arguments() and '0.03' in s.train_arguments()
 
 
+def test_window_candidates_parse_into_a_length_and_scales():
+    assert lopo.window_spec(1.0) == (1.0, (1.0,))
+    assert lopo.window_spec('1+2') == (1.0, (1.0, 2.0))
+    assert lopo.window_spec((0.5, 0.75, 1.5)) == (0.5, (1.0, 1.5, 3.0))
+    assert lopo.window_name(2.0) == '2' and lopo.window_name('1+1.5+3') == '1+1.5+3'
+    for bad in ('1+0', '', 'a+b', (1.0, -2.0)):
+        with pytest.raises(ValueError):
+            lopo.window_spec(bad)
+
+
 def test_velocity_settings_parse_name_and_keep_old_cache_keys():
     v = lopo.Settings(**lopo.parse_settings('hmm:20@0.03+v4x0.2'))
     assert (v.velocity_span, v.velocity_weight) == (4, 0.2)
@@ -235,6 +245,26 @@ def test_the_calibration_record_reaches_the_engine(fold, tmp_path):
         assert engine.threshold == expected
         np.testing.assert_allclose(engine.offsets, [offsets[x] for x in back.labels])
     assert StreamRecognizer(back, mode='segment', boundaries='labels', window_s=1.0).lag == 6
+    assert StreamRecognizer(back).window_scales == (1.0,)
+
+
+@pytest.mark.slow
+def test_a_stream_scored_over_two_window_lengths_is_the_engines_with_those_scales(fold):
+    lib, test = fold['lib'], fold['test'][:4]
+    offsets = np.zeros(len(lib))
+    stream = lopo.run_stream(lib, test, 'window', offsets, window_s='1+2')
+    engine = StreamRecognizer(lib, window_s=1.0, window_scales=(1, 2), min_duration_s=0.5,
+                              offsets=offsets)
+    order, k, results = lopo.stream_order(len(test), 0), 0, []
+    for i in order:
+        for y in test[i][3]:
+            engine.push(k / lib.rate_hz, y)
+            k += 1
+            results.append(engine.current())
+    by_stamp = {round(r.stamp * lib.rate_hz): r for r in results if r is not None}
+    for stamp, _, label, score in stream['results']:
+        r = by_stamp[round(stamp * lib.rate_hz)]
+        assert (label, score) == (r.label, r.best_score)
 
 
 def test_leave_class_out_counts_labels_given_to_motions_outside_the_library():

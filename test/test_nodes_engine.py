@@ -229,3 +229,37 @@ def test_label_boundaries_keep_the_segment_a_bounded_delay_behind(lib):
     assert done > 0
     with pytest.raises(ValueError, match='boundaries'):
         StreamRecognizer(lib, mode='segment', boundaries='magic')
+
+
+def test_window_scales_score_the_mean_per_frame_of_each_window_length(lib):
+    X = np.concatenate([wave(0.5, 50, np.random.default_rng(15)),
+                        wave(2.0, 40, np.random.default_rng(16))])
+    both = StreamRecognizer(lib, mode='window', window_s=0.5, window_scales=(1, 3),
+                            min_duration_s=0.0)
+    alone = [StreamRecognizer(lib, mode='window', window_s=w, min_duration_s=0.0)
+             for w in (0.5, 1.5)]
+    for k, y in enumerate(X):
+        for engine in (both, *alone):
+            engine.push(1.0 + k / RATE, y)
+        r, parts = both.current(), [e.current() for e in alone]
+        np.testing.assert_allclose(r.log_likelihoods,
+                                   (parts[0].log_likelihoods + parts[1].log_likelihoods) / 2,
+                                   rtol=1e-12)
+        assert r.frames == parts[1].frames and r.start == pytest.approx(parts[1].start)
+    assert both.current().best == 'fast'
+    one = StreamRecognizer(lib, mode='window', window_s=0.5, window_scales=(1,))
+    plain = StreamRecognizer(lib, mode='window', window_s=0.5)
+    for k, y in enumerate(X):
+        one.push(1.0 + k / RATE, y)
+        plain.push(1.0 + k / RATE, y)
+    assert np.array_equal(one.current().log_likelihoods, plain.current().log_likelihoods)
+
+
+def test_window_scales_come_from_the_library_record_unless_given(lib):
+    scaled = Library(list(lib), records={'recognition': {'window_scales': [1, 2.5]}})
+    assert StreamRecognizer(scaled, mode='window').window_scales == (1.0, 2.5)
+    assert StreamRecognizer(scaled, window_scales=[1]).window_scales == (1.0,)
+    assert StreamRecognizer(lib, mode='window').window_scales == (1.0,)
+    for bad in ([], [1, 0], [1, float('nan')]):
+        with pytest.raises(ValueError, match='window_scales'):
+            StreamRecognizer(lib, window_scales=bad)

@@ -14,7 +14,7 @@ pytestmark = pytest.mark.ros
 LIB = load_library()
 RECORD_VALUES = {'offsets': {x: 0.01 * k for k, x in enumerate(LIB.labels)},
                  'threshold': {'window': -123.0, 'segment': -45.0}, 'window_s': 1.5,
-                 'lag_s': 0.2}
+                 'lag_s': 0.2, 'window_scales': [1.0, 2.0]}
 
 
 @pytest.fixture(scope='module')
@@ -56,11 +56,17 @@ def test_threshold_and_window_default_to_the_library_calibration(node):
     node, probe = node
     assert node.engine.threshold == -123.0 and node.window_s == 1.5
     assert node.engine.window == round(1.5 * LIB.rate_hz)
+    assert node.engine.window_scales == (1.0, 2.0)
     np.testing.assert_allclose(node.engine.offsets, [0.01 * k for k in range(len(LIB))])
     assert node.set_parameters([Parameter('threshold', value=5.0)])[0].successful
     assert node.engine.threshold == 5.0
     assert node.set_parameters([Parameter('threshold', value=-1e9)])[0].successful
     assert node.engine.threshold == -123.0          # back to the library's
+
+
+@pytest.mark.parametrize('node', [{'window_scales': [1.0, 3.0, 4.5]}], indirect=True)
+def test_window_scales_given_as_a_parameter_win_over_the_librarys(node):
+    assert node[0].engine.window_scales == (1.0, 3.0, 4.5)
 
 
 @pytest.mark.parametrize('node', [{'mode': 'segment', 'threshold': -2.0e3}], indirect=True)
@@ -112,8 +118,8 @@ def test_segment_mode_cuts_a_continuous_stream_and_logs_each_segment(node):
     assert stamps == sorted(stamps) and stamps[0] < 1.0 + len(X) / LIB.rate_hz - 1.0
 
 
-@pytest.mark.parametrize('node', [{'log_period_s': 3600.0, 'publish_rate_hz': 0.0}],
-                         indirect=True)
+@pytest.mark.parametrize('node', [{'log_period_s': 3600.0, 'publish_rate_hz': 0.0,
+                                   'window_scales': [1.0]}], indirect=True)
 def test_window_label_changes_are_logged_at_most_once_per_period(node):
     node, probe = node
     lines = Lines()

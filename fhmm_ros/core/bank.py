@@ -128,13 +128,15 @@ class _Group:
         """Advance (G, S, K) log-space filters through each model's own transitions."""
         return group_log_step(self.sizes, self.log_trans, la)
 
-    def update(self, y, opened, frames):
+    def update(self, y, opened, frames, log_b=None):
         """
         One frame for every filter; `opened`: the last filter was just opened (no frame yet).
 
         frames: (S,) frames each filter has seen before this one (selects reachable states).
+        log_b: the frame's (G, K) log-densities if already computed (log_densities(y)).
         """
-        log_b = self.log_densities(y)
+        if log_b is None:
+            log_b = self.log_densities(y)
         stepper, entry = ((self.log_step, self.log_entry) if self.exact
                           else (self.step, self.entry))
         if opened:
@@ -204,21 +206,25 @@ class BankScorer:
         self._frames = np.empty(0, dtype=int)
         self._seen = 0
 
-    def update(self, y):
+    def update(self, y, densities=None):
         """
         Add one frame y (D,); return (log P per model (n_models,), frames scored).
 
-        Afterwards ``gaps`` (n_models,) tells how far below the exact value each may be.
+        densities: the frame's group_densities(y) from a bank of the same models, to score
+        it once for several banks. Afterwards ``gaps`` (n_models,) tells how far below the
+        exact value each may be.
         """
         y = np.asarray(y, dtype=float)
+        if densities is None:
+            densities = [None] * len(self._groups)
         opening = (self._seen == 0 if self.window is None else self._seen % self.stride == 0)
         if opening:
             self._frames = np.append(self._frames, 0)
             for _, g in self._groups:
                 g.open_filter()
         # A filter is opened at the end of the stack, so only the last one can be fresh.
-        for _, g in self._groups:
-            g.update(y, opening, self._frames)
+        for (_, g), log_b in zip(self._groups, densities):
+            g.update(y, opening, self._frames, log_b)
         self._frames += 1
         self._seen += 1
         if self.window is not None:
@@ -231,6 +237,11 @@ class BankScorer:
         for idx, g in self._groups:
             out[idx] = g.log_p[:, 0]
         return out, int(self._frames[0])
+
+    def group_densities(self, y):
+        """Return one frame's (G, K) log-densities of each group of models (update's input)."""
+        y = np.asarray(y, dtype=float)
+        return [g.log_densities(y) for _, g in self._groups]
 
     def log_densities(self, y):
         """
@@ -260,3 +271,44 @@ class BankScorer:
     def certified(self):
         """(n_models,) bool: the last values are exact to rounding (gap <= eps)."""
         return self.gaps <= chains.EPS
+
+
+class MultiWindowScorer:
+    """
+    Per-frame log-likelihood of every model over sliding windows of several lengths, averaged.
+
+    windows: window lengths in frames (each a BankScorer window, n_filters staggered filters).
+    A frame is scored once and fed to every window's filters. update(y) returns (mean over
+    the windows of log P / frames (n_models,) times the longest window's frames, those
+    frames): the mean of per-frame scores weighs the recent past most, where the shortest
+    window sees only the current motion and the longer ones its context. One window: exactly
+    that window's BankScorer.update.
+    """
+
+    def __init__(self, models, windows, n_filters=4, exact=False, emission=None):
+        windows = [int(w) for w in windows]
+        if not windows:
+            raise ValueError('windows is empty: give at least one window length')
+        self.banks = [BankScorer(models, window=w, n_filters=n_filters, exact=exact,
+                                 emission=emission) for w in windows]
+
+    def reset(self):
+        """Forget the stream in every window."""
+        for bank in self.banks:
+            bank.reset()
+
+    def update(self, y):
+        """Add one frame y (D,); return (mean per-frame log P x frames, frames)."""
+        if len(self.banks) == 1:
+            return self.banks[0].update(y)
+        densities = self.banks[0].group_densities(y)
+        per_frame, frames = 0.0, 0
+        for bank in self.banks:
+            log_p, n = bank.update(y, densities)
+            per_frame = per_frame + log_p / n
+            frames = max(frames, n)
+        return per_frame / len(self.banks) * frames, frames
+
+    def log_densities(self, y):
+        """Return one frame's log-densities per model (BankScorer.log_densities)."""
+        return self.banks[0].log_densities(y)

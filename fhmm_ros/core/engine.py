@@ -22,6 +22,11 @@ after the motion does: lag_s comes from the library's calibration, else half a w
 To cut in the past, the segment scorer runs behind the stream by a bounded delay (hold + lag
 frames); results come that much later.
 
+Window scales: the window (and the 'labels' boundary window) may be scored over several
+lengths at once, window_scales x window_s (e.g. 1 and 2): a model's score is the mean over
+them of its log-likelihood per frame, so the last window_s decides most and the longer ones
+add context (core/bank.py MultiWindowScorer). None takes the library's, else (1,).
+
 Mode 'continuous': one switching model over the library (core/continuous.py), a label that
 changes rarely with each model's own state chain beneath it, filtered from the start of the
 stream: current() is argmax P(label | everything so far), and push() returns a segment each
@@ -37,7 +42,7 @@ import collections
 from dataclasses import dataclass
 import math
 
-from fhmm_ros.core.bank import BankScorer
+from fhmm_ros.core.bank import BankScorer, MultiWindowScorer
 from fhmm_ros.core.continuous import ContinuousScorer
 from fhmm_ros.core.features import FeatureMap
 import numpy as np
@@ -102,6 +107,12 @@ def calibration(library):
     return offsets, thresholds
 
 
+def library_window_scales(library):
+    """Return the window scales of a library's 'recognition' record, else (1.0,)."""
+    record = dict(getattr(library, 'records', {}).get(RECORD) or {})
+    return tuple(float(s) for s in record.get('window_scales') or (1.0,))
+
+
 def continuous_settings(library):
     """Return the continuous mode's {'switch', 'scale', 'entry'}: the record's, else defaults."""
     record = dict(getattr(library, 'records', {}).get(RECORD) or {})
@@ -141,7 +152,8 @@ class StreamRecognizer:
 
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
                  min_duration_s=0.5, threshold=None, offsets=None, boundaries='gap',
-                 hold_s=0.3, lag_s=None, switch=None, scale=None, entry=None):
+                 hold_s=0.3, lag_s=None, switch=None, scale=None, entry=None,
+                 window_scales=None):
         if mode not in MODES:
             raise ValueError(f'mode must be one of {MODES}, got {mode!r}')
         if boundaries not in BOUNDARIES:
@@ -160,6 +172,13 @@ class StreamRecognizer:
         self.threshold = float(lib_thresholds.get(mode, -math.inf) if threshold is None
                                else threshold)
         window = max(1, int(round(window_s * self.rate)))
+        scales = library_window_scales(library) if window_scales is None else window_scales
+        self.window_scales = tuple(float(x) for x in scales)
+        if not self.window_scales or not all(x > 0 and math.isfinite(x)
+                                             for x in self.window_scales):
+            raise ValueError(f'window_scales must be positive numbers, got '
+                             f'{self.window_scales!r}')
+        windows = [max(1, int(round(x * window_s * self.rate))) for x in self.window_scales]
         self.window = window if mode == 'window' else None
         self.boundaries = boundaries if mode == 'segment' else 'gap'
         models = [m.model for m in library]
@@ -167,8 +186,11 @@ class StreamRecognizer:
         self._features = getattr(library, 'features', FeatureMap()).online(self.rate)
         # how a frame is scored under a state: the models' Gaussians or the library's emission
         emission = getattr(library, 'emission', None)
-        self._bank = BankScorer(models, window=self.window, n_filters=n_filters,
-                                emission=emission)
+        if mode == 'window':
+            self._bank = MultiWindowScorer(models, windows, n_filters=n_filters,
+                                           emission=emission)
+        else:
+            self._bank = BankScorer(models, n_filters=n_filters, emission=emission)
         self._labeller = None
         self._continuous = None
         if mode == 'continuous':
@@ -184,8 +206,8 @@ class StreamRecognizer:
             self.window = window
             self.backdate = max(1, int(round(BACKDATE_S * self.rate)))
         if self.boundaries == 'labels':
-            self._labeller = BankScorer(models, window=window, n_filters=n_filters,
-                                        emission=emission)
+            self._labeller = MultiWindowScorer(models, windows, n_filters=n_filters,
+                                               emission=emission)
             self.hold = max(1, int(round(hold_s * self.rate)))
             if lag_s is None:     # the library's calibrated lag, else half a window
                 record = dict(getattr(library, 'records', {}).get(RECORD) or {})

@@ -51,6 +51,28 @@ CONTINUOUS_GRID = {'switch': (1e-2, 1e-3, 1e-4), 'scale': (0.1, 0.03, 0.01),
                    'entry': ('start', 'uniform')}
 
 
+def window_spec(window):
+    """
+    Return (window_s, scales) of a window-mode candidate.
+
+    window: seconds (1.0), several lengths in seconds joined by '+' ('1+2') or a sequence of
+    them ((1, 2)): the first is window_s, the others are scored with it as multiples of it
+    (the engine's window_scales).
+    """
+    if isinstance(window, str):
+        window = [float(x) for x in window.split('+')]
+    seconds = [float(x) for x in np.atleast_1d(window)]
+    if not seconds or not all(x > 0 and math.isfinite(x) for x in seconds):
+        raise ValueError(f'window lengths must be positive seconds, got {window!r}')
+    return seconds[0], tuple(x / seconds[0] for x in seconds)
+
+
+def window_name(window):
+    """Return a window candidate as it appears in keys: '1' or '1+2' (seconds)."""
+    base, scales = window_spec(window)
+    return '+'.join(f'{base * x:g}' for x in scales)
+
+
 @dataclass(frozen=True)
 class Settings:
     """How a fold library is trained (the arguments of fhmm_ros.training.build.train_library)."""
@@ -272,6 +294,8 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     """
     rate = lib.rate_hz
     order = stream_order(len(takes), seed)
+    window_s, scales = window_spec(window_s)
+    engine_options.setdefault('window_scales', scales)
     engine = StreamRecognizer(lib, mode=mode, window_s=window_s, min_duration_s=0.5,
                               threshold=threshold, offsets=offsets,
                               boundaries='labels' if mode == 'segment' else 'gap',
@@ -414,12 +438,13 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0):
                                   for f in folds])
     seg_best = np.max(scores + offsets, axis=1)
     lags = {}
+    base = window_spec(window_s)[0]
     for share in LAG_SHARES:                    # how far back a label change is cut
         figures = [segment_figures(run_stream(f['lib'], f['takes'], 'segment', offsets,
                                               -math.inf, window_s, seed,
-                                              lag_s=share * window_s)) for f in folds]
-        lags[share * window_s] = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
-                                                for g in figures]))
+                                              lag_s=share * base)) for f in folds]
+        lags[share * base] = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
+                                            for g in figures]))
     continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'continuous': continuous,
@@ -579,7 +604,7 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
             lib = fold_library(train, settings, cache, jobs)
             for norm in normalisers:
                 for window_s in windows:
-                    key = f'{settings.name} / {norm} / window {window_s:g} s'
+                    key = f'{settings.name} / {norm} / window {window_name(window_s)} s'
                     say(f'fold {p}: {key}: scoring')
                     calib = calibrate(inner, norm, window_s, seed)
                     inner_window = float(np.mean([window_figures(run_stream(
@@ -639,7 +664,8 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
             'lag_s': calib['lag_s'],
             'continuous': calib['continuous'],
-            'normaliser': normaliser, 'window_s': float(window_s),
+            'normaliser': normaliser, 'window_s': window_spec(window_s)[0],
+            'window_scales': list(window_spec(window_s)[1]),
             'unknown_quantile': UNKNOWN_QUANTILE,
             'chosen_by': 'leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and '
             'thresholds from the held-out scores of the folds trained on all but one '

@@ -53,6 +53,10 @@ class Recognizer(Node):
                   'boundaries:=labels; continuous mode: the span of its scores); 0 = the '
                   "library's calibrated one, else "
                   f'{DEFAULT_WINDOW_S:g}', read_only=True, low=0.0, high=60.0)
+        p.declare('window_scales', [0.0], 'Window lengths scored together, as multiples of '
+                  'window_s (window mode; boundaries:=labels): a model scores the mean over '
+                  "them of its log-likelihood per frame. [0.0] = the library's calibrated "
+                  'ones, else [1.0]; floats, e.g. [1.0, 2.0]', read_only=True)
         p.declare('n_filters', 4, 'Staggered forward filters per model (window mode): the '
                   'window spans window_s * (1 - 1/n_filters) .. window_s', read_only=True,
                   low=1, high=32)
@@ -85,8 +89,10 @@ class Recognizer(Node):
         self.library = load_library(p.get('models_dir') or None)
         record = self.library.records.get(RECORD) or {}
         self.window_s = p.get('window_s') or float(record.get('window_s', DEFAULT_WINDOW_S))
+        scales = list(p.get('window_scales'))
         self.engine = StreamRecognizer(
             self.library, mode=p.get('mode'), window_s=self.window_s,
+            window_scales=None if scales == [0.0] else scales,
             n_filters=p.get('n_filters'), gap_s=p.get('gap_s'),
             min_duration_s=p.get('min_duration_s'), threshold=self._threshold(p.get('threshold')),
             boundaries=p.get('boundaries'), hold_s=p.get('hold_s'))
@@ -121,7 +127,10 @@ class Recognizer(Node):
             f'{self.library.rate_hz:g} Hz from {self.library.path} ({calibrated}; observing '
             f'{self.library.features.describe()}, frames scored by '
             f'{self.library.emission.describe()}); mode '
-            f'{p.get("mode")}, window {self.window_s:g} s, threshold {self.engine.threshold:.4g}'
+            f'{p.get("mode")}, window {self.window_s:g} s'
+            + (f' x {list(self.engine.window_scales)}' if len(self.engine.window_scales) > 1
+               else '')
+            + f', threshold {self.engine.threshold:.4g}'
             + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else '')
             + (f', continuous {self.engine.continuous}' if p.get('mode') == 'continuous'
                else ''))

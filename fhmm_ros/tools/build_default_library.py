@@ -74,8 +74,9 @@ def calibrate(out, data, s, cache, jobs):
                              velocity_span=int(s.get('velocity_span', 0)),
                              velocity_weight=float(s.get('velocity_weight', 0.1)),
                              emission_dof=s.get('emission_dof'))
+    window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
-        lopo.write_calibration(out, takes, settings, rec['normaliser'], rec['window_s'],
+        lopo.write_calibration(out, takes, settings, rec['normaliser'], window,
                                cache=cache or scratch, jobs=jobs, seed=s['seed'],
                                lopo_figures=rec.get('lopo'))
 

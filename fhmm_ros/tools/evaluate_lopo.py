@@ -23,6 +23,15 @@ from fhmm_ros.core.engine import RECORD
 from fhmm_ros.experiments import lopo
 
 
+def window_arg(text):
+    """Parse one --windows value: seconds (a float), or lengths joined by '+' (kept as text)."""
+    try:
+        lopo.window_spec(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return float(text) if '+' not in text else lopo.window_name(text)
+
+
 def parser():
     """Return the command-line parser."""
     p = argparse.ArgumentParser(prog='evaluate_lopo', description=__doc__.strip().splitlines()[0],
@@ -37,8 +46,9 @@ def parser():
     p.add_argument('--seed', type=int, default=0, help='training and stream-order seed')
     p.add_argument('--normalisers', nargs='+', default=['none'], choices=lopo.NORMALISERS,
                    help='per-model score offsets to compare (default none)')
-    p.add_argument('--windows', nargs='+', type=float, default=[2.0],
-                   help='window lengths (s) to compare for window mode (default 2)')
+    p.add_argument('--windows', nargs='+', type=window_arg, default=[2.0],
+                   help='window lengths (s) to compare for window mode (default 2); 1+2 '
+                   "scores a 1 s and a 2 s window together (the engine's window_scales)")
     p.add_argument('--cache', default='/tmp/lopo_cache', help='fold library cache folder')
     p.add_argument('--jobs', type=int, default=1, help='models trained in parallel')
     p.add_argument('--out', help='write every figure as JSON here')
