@@ -99,10 +99,12 @@ def main(argv=None):
         name = 'default' if folder is None else pathlib.Path(folder).name
         record = lib.records.get(current.RECORD) or {}
         w = float(record.get('window_s', 2.0))
-        cases = [(f'window {w:g} s', {'mode': 'window', 'window_s': w}, True),
+        scales = record.get('window_scales') or [1.0]     # the engine takes the record's
+        w_name = '+'.join(f'{w * x:g}' for x in scales)
+        cases = [(f'window {w_name} s', {'mode': 'window', 'window_s': w}, True),
                  ('segment, gap', {'mode': 'segment'}, False),
-                 (f'segment, labels ({w:g} s)', {'mode': 'segment', 'window_s': w,
-                                                 'boundaries': 'labels'}, False),
+                 (f'segment, labels ({w_name} s)', {'mode': 'segment', 'window_s': w,
+                                                    'boundaries': 'labels'}, False),
                  ('continuous', {'mode': 'continuous', 'window_s': w}, True)]
         runs = {label: [] for label, _, _ in cases}
         for _ in range(max(1, args.repeat)):

@@ -11,11 +11,12 @@ recognition:
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -21.725226293590325, window: -29.843081064333514, continuous: -38.10658713317471}
+  threshold: {segment: -21.725226293590325, window: -28.890209586862273, continuous: -38.10658713317471}
   lag_s: 0.5
   continuous: {switch: 0.01, scale: 0.03, entry: start}
   normaliser: none
   window_s: 1.0
+  window_scales: [1.0, 2.0]
   unknown_quantile: 0.02
   chosen_by: leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and thresholds from the held-out
     scores of the folds trained on all but one performer
@@ -23,35 +24,44 @@ recognition:
     --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2', --emission-dof,
     '10']
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10 / none / window 1 s
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10 / none / window 1+2 s
     figures: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8191, window_accuracy_thresholded: 0.8109, window_false_unknown: 0.0138, segment_accuracy: 0.7668,
-      segment_take_accuracy: 0.9787, segment_time_accuracy: 0.7982, segments: 223, true_boundaries: 164,
-      boundary_error_median_s: 0.1333, boundary_within_0.5s: 0.9466, continuous_false_unknown: 0.0138,
+      window_accuracy: 0.8527, window_accuracy_thresholded: 0.842, window_false_unknown: 0.0133, segment_accuracy: 0.8116,
+      segment_take_accuracy: 0.9468, segment_time_accuracy: 0.7939, segments: 207, true_boundaries: 164,
+      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8787, continuous_false_unknown: 0.0138,
       continuous_false_label: 0.9354, continuous_accuracy: 0.844, continuous_accuracy_thresholded: 0.8328,
       continuous_segment_accuracy: 0.8698, continuous_segments: 192, continuous_segment_take_accuracy: 0.9574,
       continuous_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
-      false_label_window: 0.9538}
-    nested: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8129, window_accuracy_thresholded: 0.8073, window_false_unknown: 0.0097, segment_accuracy: 0.7692,
-      segment_take_accuracy: 0.9681, segment_time_accuracy: 0.7993, segments: 221, true_boundaries: 164,
-      boundary_error_median_s: 0.1333, boundary_within_0.5s: 0.9592, continuous_false_unknown: 0.0102,
-      continuous_false_label: 0.9656, continuous_accuracy: 0.841, continuous_accuracy_thresholded: 0.8313,
-      continuous_segment_accuracy: 0.8541, continuous_segments: 185, continuous_segment_take_accuracy: 0.9149,
-      continuous_boundary_error_median_s: 0.1, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
-      false_label_window: 0.9723}
-    candidates: [HMM-15 floor 0.03 + velocity 4x0.1, HMM-15 floor 0.03 + velocity 4x0.2, 'HMM-15 floor
-        0.03 + velocity 4x0.2, Student-t 10', 'HMM-15 floor 0.03 + velocity 4x0.2, Student-t 5', HMM-15
-        floor 0.03 + velocity 8x0.2, HMM-20 floor 0.03, HMM-20 floor 0.03 + velocity 4x0.1, 'HMM-20 floor
-        0.03 + velocity 4x0.1, Student-t 5', HMM-20 floor 0.03 + velocity 4x0.2, 'HMM-20 floor 0.03 +
-        velocity 4x0.2, Student-t 10', 'HMM-20 floor 0.03 + velocity 4x0.2, Student-t 20', 'HMM-20 floor
-        0.03 + velocity 4x0.2, Student-t 3', 'HMM-20 floor 0.03 + velocity 4x0.2, Student-t 5', HMM-20
-        floor 0.03 + velocity 8x0.1, HMM-20 floor 0.03 + velocity 8x0.2, 'HMM-20 floor 0.03 + velocity
-        8x0.2, Student-t 10', 'HMM-20 floor 0.03 + velocity 8x0.2, Student-t 5']
-    windows: [1.0]
+      false_label_window: 0.9595}
+    nested: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.8542, window_accuracy_thresholded: 0.8456, window_false_unknown: 0.0117, segment_accuracy: 0.8146,
+      segment_take_accuracy: 0.9415, segment_time_accuracy: 0.794, segments: 205, true_boundaries: 164,
+      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8525, continuous_false_unknown: 0.0138,
+      continuous_false_label: 0.9354, continuous_accuracy: 0.844, continuous_accuracy_thresholded: 0.8328,
+      continuous_segment_accuracy: 0.8698, continuous_segments: 192, continuous_segment_take_accuracy: 0.9574,
+      continuous_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
+      false_label_window: 0.9595}
+    candidates: ['HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10']
+    windows: [1.0, 1+2, 1+1.5+3, 1+4, 1+2+4]
     iterations: 100
-    command: 'evaluate_lopo --settings (17 candidates over three merged runs: the 8 of session 4 and
-      9 with Student-t scoring) --windows 1 --cache --jobs 2 --merge'
+    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10 --windows 1 1+2 1+1.5+3 1+4 1+2+4 --cache
+      --jobs 1 (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
+      at window 1, session 5, --windows 1)'
+    nested_both_stages: {take_accuracy: 0.984, take_right: 185, worst_class: sneak2StepsLStart, window_accuracy: 0.8445,
+      segment_accuracy: 0.8141, segment_take_accuracy: 0.9202, continuous_accuracy: 0.841, continuous_segment_accuracy: 0.8541}
+    stage_1:
+      choice: HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10 / none / window 1 s
+      candidates: [HMM-15 floor 0.03 + velocity 4x0.1, HMM-15 floor 0.03 + velocity 4x0.2, 'HMM-15 floor
+          0.03 + velocity 4x0.2, Student-t 10', 'HMM-15 floor 0.03 + velocity 4x0.2, Student-t 5', HMM-15
+          floor 0.03 + velocity 8x0.2, HMM-20 floor 0.03, HMM-20 floor 0.03 + velocity 4x0.1, 'HMM-20
+          floor 0.03 + velocity 4x0.1, Student-t 5', HMM-20 floor 0.03 + velocity 4x0.2, 'HMM-20 floor
+          0.03 + velocity 4x0.2, Student-t 10', 'HMM-20 floor 0.03 + velocity 4x0.2, Student-t 20', 'HMM-20
+          floor 0.03 + velocity 4x0.2, Student-t 3', 'HMM-20 floor 0.03 + velocity 4x0.2, Student-t 5',
+        HMM-20 floor 0.03 + velocity 8x0.1, HMM-20 floor 0.03 + velocity 8x0.2, 'HMM-20 floor 0.03 +
+          velocity 8x0.2, Student-t 10', 'HMM-20 floor 0.03 + velocity 8x0.2, Student-t 5']
+      windows: [1.0]
+      command: 'evaluate_lopo --settings (17 candidates over three merged runs: the 8 of session 4 and
+        9 with Student-t scoring) --windows 1 --cache --jobs 2 --merge'
 models:
 - label: depositFloorR
   file: depositFloorR.npz
