@@ -1,6 +1,9 @@
 """Test-wide set-up: isolate ROS traffic of this run and locate the shared data."""
+import atexit
 import os
 import pathlib
+import shutil
+import tempfile
 
 import pytest
 
@@ -9,6 +12,9 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(1 + os.getpid() % 200))
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 # MuJoCo picks its OpenGL platform when first imported: headless EGL for every test.
 os.environ.setdefault('MUJOCO_GL', 'egl')
+# The generator's trajectory cache (fhmm_ros.library.cache) of this run: never the user's ~/.ros.
+os.environ['FHMM_ROS_CACHE_DIR'] = tempfile.mkdtemp(prefix='fhmm_ros_test_cache_')
+atexit.register(shutil.rmtree, os.environ['FHMM_ROS_CACHE_DIR'], ignore_errors=True)
 if 'VIRTUAL_ENV' in os.environ:
     os.environ.setdefault('AMENT_PREFIX_PATH', os.environ['VIRTUAL_ENV'])
 
