@@ -7,7 +7,12 @@ backwards (zero phase, no lag); CausalLowpass filters a stream chunk by chunk, c
 filter state, for live commands (it lags, like any causal filter).
 """
 import numpy as np
-from scipy import signal
+
+
+def _signal():
+    """Return scipy.signal, imported at first use: importing it takes about 0.5 s."""
+    from scipy import signal
+    return signal
 
 
 def butter_sos(rate_hz, cutoff_hz, order=4):
@@ -20,7 +25,7 @@ def butter_sos(rate_hz, cutoff_hz, order=4):
                          f'got {cutoff_hz:g}')
     if order < 1:
         raise ValueError(f'order must be >= 1, got {order}')
-    return signal.butter(order, cutoff_hz, btype='low', fs=rate_hz, output='sos')
+    return _signal().butter(order, cutoff_hz, btype='low', fs=rate_hz, output='sos')
 
 
 def default_padlen(sos):
@@ -45,7 +50,7 @@ def lowpass(X, rate_hz, cutoff_hz, order=4):
     if X.shape[0] < 2:
         return X.copy()
     padlen = min(default_padlen(sos), X.shape[0] - 1)
-    return signal.sosfiltfilt(sos, X, axis=0, padlen=padlen)
+    return _signal().sosfiltfilt(sos, X, axis=0, padlen=padlen)
 
 
 class CausalLowpass:
@@ -72,11 +77,11 @@ class CausalLowpass:
         self._zi = None
         if x0 is not None:
             x0 = np.atleast_1d(np.asarray(x0, dtype=float))
-            self._zi = signal.sosfilt_zi(self.sos)[:, :, None] * x0[None, None, :]
+            self._zi = _signal().sosfilt_zi(self.sos)[:, :, None] * x0[None, None, :]
 
     def _start(self, first):
         if self.initial == 'steady':
-            self._zi = signal.sosfilt_zi(self.sos)[:, :, None] * first[None, None, :]
+            self._zi = _signal().sosfilt_zi(self.sos)[:, :, None] * first[None, None, :]
         else:
             self._zi = np.zeros((self.sos.shape[0], 2, first.shape[0]))
 
@@ -94,7 +99,7 @@ class CausalLowpass:
         if self._zi.shape[2] != X2.shape[1]:
             raise ValueError(f'X has {X2.shape[1]} features, the filter state has '
                              f'{self._zi.shape[2]} (call reset() to change)')
-        Y, self._zi = signal.sosfilt(self.sos, X2, axis=0, zi=self._zi)
+        Y, self._zi = _signal().sosfilt(self.sos, X2, axis=0, zi=self._zi)
         return Y[0] if single else Y
 
     __call__ = filter
