@@ -288,3 +288,31 @@ def test_the_folder_follows_fhmm_ros_cache_dir_then_ros_home_then_home(tmp_path)
 def test_the_tests_never_use_the_users_cache():
     assert default_cache_dir() != pathlib.Path.home() / '.ros' / 'fhmm_ros' / 'cache'
     assert TrajectoryCache().folder == default_cache_dir()
+
+
+def _entry_at(cache, i, mtime):
+    """Store a dummy-keyed copy of a trajectory as entry i, last used at mtime."""
+    k = dict(key(), method=f'dummy{i}')
+    cache.store(k, fresh(LIB['squat1Reps'], 'median'))
+    os.utime(cache.path(k), (mtime, mtime))
+    return k
+
+
+def test_beyond_max_entries_the_least_recently_used_are_deleted(tmp_path):
+    cache = TrajectoryCache(tmp_path, max_entries=3)
+    keys = [_entry_at(cache, i, 1000.0 + i) for i in range(3)]
+    assert cache.load(keys[0]) is not None         # used now: the most recent
+    newest = _entry_at(cache, 3, 2e9)
+    assert entries(tmp_path) == sorted(cache.path(k).name for k in (keys[0], keys[2], newest))
+
+
+def test_pruning_deletes_stale_temporaries_only(tmp_path):
+    cache = TrajectoryCache(tmp_path)
+    stale, fresh_tmp = tmp_path / '.entry-old.tmp', tmp_path / '.entry-new.tmp'
+    for path in (stale, fresh_tmp):
+        path.write_bytes(b'half an entry')
+    os.utime(stale, (1000.0, 1000.0))
+    other = tmp_path / 'notes.txt'
+    other.write_text('not ours')
+    cache.prune()
+    assert entries(tmp_path) == sorted([fresh_tmp.name, other.name])

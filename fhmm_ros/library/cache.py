@@ -9,8 +9,8 @@ fingerprint of the core's source code and of numpy/scipy (a code change or an up
 change the numbers), and CACHE_FORMAT. The full key is stored in the entry and compared on
 load, so an entry is used only for exactly the inputs it was made from; one that is missing,
 unreadable, corrupt or mismatching is recomputed and rewritten. Entries are written to a
-temporary file and renamed, so a reader never sees half an entry. Deleting the folder is
-always safe.
+temporary file and renamed, so a reader never sees half an entry; beyond MAX_ENTRIES the
+least recently used are deleted. Deleting the folder is always safe.
 
 The folder: $FHMM_ROS_CACHE_DIR if set, else $ROS_HOME/fhmm_ros/cache, else
 ~/.ros/fhmm_ros/cache (ROS_HOME's default is ~/.ros).
@@ -22,6 +22,7 @@ import json
 import os
 import pathlib
 import tempfile
+import time
 
 import fhmm_ros.core
 from fhmm_ros.core.trajectory import generate, LIMITS, Trajectory
@@ -32,6 +33,8 @@ CACHE_FORMAT = 1
 ENV_DIR = 'FHMM_ROS_CACHE_DIR'
 ARRAYS = ('positions', 'velocities', 'accelerations', 'times')
 MAX_ENTRY_BYTES = 64 << 20     # 10 000 frames x 20 joints x 4 arrays is 6 MB
+MAX_ENTRIES = 256              # the default library's 11 motions take 1 MB per setting
+STALE_TMP_S = 3600.0           # a temporary file this old was left by a writer that died
 
 
 def default_cache_dir(environ=None):
@@ -105,10 +108,11 @@ def key_text(key):
 
 
 class TrajectoryCache:
-    """A folder of trajectory entries, one .npz per key."""
+    """A folder of trajectory entries, one .npz per key, the least recently used pruned."""
 
-    def __init__(self, folder=None):
+    def __init__(self, folder=None, max_entries=MAX_ENTRIES):
         self.folder = pathlib.Path(folder) if folder else default_cache_dir()
+        self.max_entries = int(max_entries)
 
     def path(self, key):
         """Return the entry's file for a key."""
@@ -127,7 +131,13 @@ class TrajectoryCache:
                 arrays = {k: entry[k] for k in ARRAYS}
         except Exception:       # missing, truncated, not a zip, a member missing or unreadable
             return None
-        return _checked(arrays, key['joint_names'])
+        trajectory = _checked(arrays, key['joint_names'])
+        if trajectory is not None:
+            try:
+                os.utime(path)  # used now: pruned last
+            except OSError:
+                pass
+        return trajectory
 
     def store(self, key, trajectory):
         """Write a trajectory under its key (atomically); raise OSError if the folder refuses."""
@@ -143,6 +153,28 @@ class TrajectoryCache:
             if os.path.exists(tmp):
                 os.unlink(tmp)
             raise
+        self.prune(keep=self.path(key))
+
+    def prune(self, keep=None):
+        """Delete the least recently used entries beyond max_entries, and stale temporaries."""
+        now = time.time()
+        entries = []
+        for path in self.folder.iterdir():
+            try:
+                mtime = path.stat().st_mtime_ns / 1e9
+                if path.suffix == '.tmp' and path.name.startswith('.entry-'):
+                    if now - mtime > STALE_TMP_S:
+                        path.unlink()
+                elif path.suffix == '.npz' and path != keep:
+                    entries.append((mtime, path))
+            except OSError:     # removed meanwhile by another node: nothing to do
+                pass
+        entries.sort()
+        for _, path in entries[:max(0, len(entries) + (keep is not None) - self.max_entries)]:
+            try:
+                path.unlink()
+            except OSError:
+                pass
 
 
 def _checked(arrays, joint_names):
