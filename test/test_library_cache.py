@@ -316,3 +316,7 @@ def test_pruning_deletes_stale_temporaries_only(tmp_path):
     other.write_text('not ours')
     cache.prune()
     assert entries(tmp_path) == sorted([fresh_tmp.name, other.name])
+
+
+def test_a_cache_dir_with_a_tilde_is_under_the_home_folder():
+    assert TrajectoryCache('~/somewhere').folder == pathlib.Path.home() / 'somewhere'

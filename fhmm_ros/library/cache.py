@@ -5,10 +5,11 @@ An entry is one shaped Trajectory (core.trajectory.generate) in an .npz named by
 of its key. The key holds everything the trajectory depends on: the model's parameter arrays
 (content hash) and class, its provenance (durations and end states), joint names and rate,
 the method, the low-pass, the velocity/acceleration/jerk limits, the robot's joint limits, a
-fingerprint of the core's source code and of numpy/scipy (a code change or an upgrade can
-change the numbers), and CACHE_FORMAT. The full key is stored in the entry and compared on
-load, so an entry is used only for exactly the inputs it was made from; one that is missing,
-unreadable, corrupt or mismatching is recomputed and rewritten. Entries are written to a
+fingerprint of the source code of fhmm_ros.core and of this module and of the numpy/scipy
+versions (a code change or an upgrade can change the numbers), and CACHE_FORMAT. The full
+key is stored in the entry and compared on load, so an entry is used only for exactly the
+inputs it was made from; one that is missing, unreadable, corrupt or mismatching is
+recomputed and rewritten. Entries are written to a
 temporary file and renamed, so a reader never sees half an entry; beyond MAX_ENTRIES the
 least recently used are deleted. Deleting the folder is always safe.
 
@@ -48,10 +49,11 @@ def default_cache_dir(environ=None):
 
 @functools.lru_cache(maxsize=1)
 def code_fingerprint():
-    """Return the SHA-256 of the core package's sources with the numpy and scipy versions."""
+    """Return the SHA-256 of the core's and this module's sources and numpy's, scipy's versions."""
     digest = hashlib.sha256(f'numpy {np.__version__} scipy {scipy.__version__}'.encode())
     # every core module, not only those generation imports today: a new import stays covered
-    for source in sorted(pathlib.Path(fhmm_ros.core.__file__).parent.glob('*.py')):
+    sources = sorted(pathlib.Path(fhmm_ros.core.__file__).parent.glob('*.py'))
+    for source in [*sources, pathlib.Path(__file__)]:
         digest.update(source.name.encode() + b'\0' + source.read_bytes() + b'\0')
     return digest.hexdigest()
 
@@ -111,7 +113,7 @@ class TrajectoryCache:
     """A folder of trajectory entries, one .npz per key, the least recently used pruned."""
 
     def __init__(self, folder=None, max_entries=MAX_ENTRIES):
-        self.folder = pathlib.Path(folder) if folder else default_cache_dir()
+        self.folder = pathlib.Path(folder).expanduser() if folder else default_cache_dir()
         self.max_entries = int(max_entries)
 
     def path(self, key):
