@@ -6,11 +6,13 @@ method: loading the library and robot, generating the paths, shaping them, build
 messages. Part 2 (the executable, as `ros2 run` starts it): a fresh process per run, its
 cache folder empty (cold), filled by the previous run (warm) or switched off (cache:=false,
 what every start did before the cache). A probe with a DDS participant of its own sends a
-command every 50 ms from the moment the process is started (last row: from the moment the
-node logged that it is ready) and times the first trajectory it gets back. Printed per kind
-of start, s from launch: the node's own start-up (its constructor, from its log line), when
-that line arrived (+ interpreter and imports), the first answer (+ DDS discovery), each with
-its ratio to the cold start measured in the same run.
+command every 50 ms from the moment the process is started (row 'probe at ready': from the
+moment the node logged that it is ready) and times the first trajectory it gets back. The
+last two rows are a discovery baseline: a trivial rclpy node answering every command at once,
+started as is and sleeping first until as late as the warm generator was ready. Printed per
+kind of start, s from launch: the node's own start-up (its constructor, from its log line),
+when that line arrived (+ interpreter and imports), the first answer (+ DDS discovery), each
+with its ratio to the cold start measured in the same run.
 
 Usage: python bench/generator_startup.py [--repeat 3] [--method barycenter]
 """
@@ -92,9 +94,41 @@ class Probe:
         self.context.try_shutdown()
 
 
-def start_node(run, method, cache_dir, cache=True, probe_at='launch', timeout=120.0):
+# The discovery baseline: an rclpy node that answers every command with an empty trajectory,
+# after sleeping as long as the generator took to import and start.
+TRIVIAL = """
+import sys, time
+time.sleep({delay})
+import rclpy
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
+rclpy.init(args=sys.argv)
+node = rclpy.create_node('generator')
+pub = node.create_publisher(JointTrajectory, 'joint_trajectory', 10)
+node.create_subscription(String, '~/command', lambda m: pub.publish(JointTrajectory()), 10)
+node.get_logger().info('0 motions ready in 0.000 s (0 reused, 0 generated)')
+try:
+    rclpy.spin(node)
+except BaseException:
+    pass
+"""
+
+
+def generator_command(method, cache_dir, cache):
+    """Return the generator's command line (before its --ros-args)."""
+    return ([sys.executable, '-m', 'fhmm_ros.nodes.generator', '--ros-args', '-p',
+             f'method:={method}', '-p', f'cache_dir:={cache_dir}', '-p',
+             f'cache:={str(cache).lower()}'])
+
+
+def trivial_command(delay):
+    """Return the command line of the trivial node sleeping delay s first."""
+    return [sys.executable, '-c', TRIVIAL.format(delay=max(0.0, delay)), '--ros-args']
+
+
+def start_node(run, command, probe_at='launch', timeout=120.0):
     """
-    Start the generator; return its start-up s, s to the ready line and to the first answer.
+    Start a node; return its start-up s, s to its ready line and to the first answer.
 
     probe_at 'launch': the probe is made just before the process is started; 'ready': once
     the node has logged that it is ready (a command sent then meets a node already up).
@@ -109,11 +143,8 @@ def start_node(run, method, cache_dir, cache=True, probe_at='launch', timeout=12
                 ready.set()
     probe = Probe(namespace) if probe_at == 'launch' else None
     started = time.perf_counter()
-    proc = subprocess.Popen(
-        [sys.executable, '-m', 'fhmm_ros.nodes.generator', '--ros-args', '-r',
-         f'__ns:={namespace}', '-p', f'method:={method}', '-p', f'cache_dir:={cache_dir}',
-         '-p', f'cache:={str(cache).lower()}'],
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    proc = subprocess.Popen(command + ['-r', f'__ns:={namespace}'], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
     reader = threading.Thread(target=read, args=(proc.stderr,), daemon=True)
     reader.start()
     answered = None
@@ -160,26 +191,32 @@ def main(argv=None):
     print(f'{"total":<22} {sum(table["barycenter"].values()):11.3f} '
           f'{sum(table["median"].values()):8.3f}')
 
-    kinds = {'cold': ('cold', True, 'launch'), 'warm': ('warm', True, 'launch'),
-             'off': ('off', False, 'launch'), 'warm, probe at ready': ('warm', True, 'ready')}
-    runs = {kind: [] for kind in kinds}
+    runs = {kind: [] for kind in ('cold', 'warm', 'off', 'warm, probe at ready',
+                                  'trivial node', 'trivial, as late as warm')}
     with tempfile.TemporaryDirectory(prefix='fhmm_ros_startup_') as tmp:
+        cache_dir = os.path.join(tmp, 'cache')
         for r in range(args.repeat):     # interleaved, so load drifts hit every kind alike
-            for i, (kind, (folder, cache, probe_at)) in enumerate(kinds.items()):
-                if folder == 'cold':
-                    shutil.rmtree(os.path.join(tmp, 'warm'), ignore_errors=True)
-                runs[kind].append(start_node(f'{r}_{i}', args.method, os.path.join(tmp, 'warm'),
-                                             cache, probe_at))
+            shutil.rmtree(cache_dir, ignore_errors=True)
+            runs['cold'].append(start_node(f'c{r}', generator_command(args.method, cache_dir,
+                                                                      True)))
+            warm = generator_command(args.method, cache_dir, True)
+            runs['warm'].append(start_node(f'w{r}', warm))
+            runs['off'].append(start_node(f'o{r}', generator_command(args.method, cache_dir,
+                                                                     False)))
+            runs['warm, probe at ready'].append(start_node(f'r{r}', warm, 'ready'))
+            runs['trivial node'].append(start_node(f't{r}', trivial_command(0.0)))
+            late = runs['warm'][-1]['logged'] - runs['trivial node'][-1]['logged']
+            runs['trivial, as late as warm'].append(start_node(f'l{r}', trivial_command(late)))
     print(f'\npart 2: the generator executable, method {args.method}, median of {args.repeat} '
           'runs, s from launch; ratio = to the cold start')
     columns = (('node', 'node start-up'), ('logged', 'ready logged'),
                ('answer', 'first answer'))
-    print(f'{"start":<21} {"reused":>6} {"generated":>9}'
+    print(f'{"start":<24} {"reused":>6} {"generated":>9}'
           + ''.join(f' {title:>14} {"ratio":>6}' for _, title in columns))
     median = {kind: {k: statistics.median(r[k] for r in results) for k, _ in columns}
               for kind, results in runs.items()}
     for kind, results in runs.items():
-        print(f'{kind:<21} {results[-1]["reused"]:6d} {results[-1]["generated"]:9d}'
+        print(f'{kind:<24} {results[-1]["reused"]:6d} {results[-1]["generated"]:9d}'
               + ''.join(f' {median[kind][k]:14.3f} {median[kind][k] / median["cold"][k]:6.2f}'
                         for k, _ in columns))
     print('\nwarm / cold: ' + ', '.join(f'{title} {median["warm"][k] / median["cold"][k]:.3f}'

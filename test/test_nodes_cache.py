@@ -73,6 +73,8 @@ def test_a_warm_start_publishes_exactly_the_cold_starts_trajectories(ros, tmp_pa
         assert len(warm_msgs[label].points) > 10
     assert warm_values['cache_reused'] == str(len(LABELS))
     assert cold_values['cache_generated'] == str(len(LABELS))
+    assert float(warm_values['startup_s']) == pytest.approx(warm.startup_s, abs=1e-3)
+    assert float(cold_values['startup_s']) == pytest.approx(cold.startup_s, abs=1e-3)
     print(f'\ngenerator start-up (default method): cold {cold.startup_s:.2f} s, '
           f'warm {warm.startup_s:.2f} s (diagnostics startup_s {cold_values["startup_s"]}, '
           f'{warm_values["startup_s"]})')
