@@ -320,3 +320,13 @@ def test_pruning_deletes_stale_temporaries_only(tmp_path):
 
 def test_a_cache_dir_with_a_tilde_is_under_the_home_folder():
     assert TrajectoryCache('~/somewhere').folder == pathlib.Path.home() / 'somewhere'
+
+
+def test_the_model_digest_follows_values_and_dtype_not_identity():
+    motion = LIB['squat1Reps']
+    copy = with_means(motion, 0.0)
+    assert cache_module.model_digest(copy.model) == cache_module.model_digest(motion.model)
+    arrays = dict(model_arrays(motion.model))
+    arrays['means'] = arrays['means'].astype(np.float32)
+    single = build_model(motion.kind, motion.chains, motion.states, motion.topology, arrays)
+    assert cache_module.model_digest(single) != cache_module.model_digest(motion.model)

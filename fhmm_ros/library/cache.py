@@ -64,9 +64,8 @@ def model_digest(model):
     arrays = [*startprobs, *transmats, *model.chain_means(), np.asarray(model.covars_)]
     digest = hashlib.sha256(f'{type(model).__module__}.{type(model).__qualname__} '
                             f'{model.topology}'.encode())
-    for a in arrays:
-        a = np.ascontiguousarray(a, dtype=np.float64)
-        digest.update(f'{a.shape}'.encode() + a.tobytes())
+    for a in map(np.asarray, arrays):
+        digest.update(f'{a.dtype.str} {a.shape}'.encode() + np.ascontiguousarray(a).tobytes())
     return digest.hexdigest()
 
 
