@@ -17,6 +17,7 @@
     min_duration_s: 0.5       # stream time scored before a label is published
     gap_s: 0.5                # a stamp jump or silence longer than this ends a segment
     boundaries: gap           # segment mode: gap | labels (also cut where the window label changes)
+                              # | switching (also where the switching model's label changes)
     hold_s: 0.3               # boundaries labels: how long a new label must hold
     log_period_s: 1.0         # INFO per segment; per window label change at most this often
     max_abs_position: 20.0    # |position| above this (rad) is refused as out_of_range

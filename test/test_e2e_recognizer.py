@@ -5,7 +5,7 @@ A small library is trained on a few takes per class; other takes of the same cla
 1 s gaps between them, are written to a bag and replayed (faster than real time; the nodes
 go by stamps) into the installed recognizer in window and segment mode. Labels recorded from
 the topics are compared with the truth the bag records. The same takes back to back (one
-continuous stream) in segment mode with label boundaries: the node cuts and labels exactly as
+continuous stream) in segment mode with label and with switching boundaries: the node cuts and labels as
 the engine does offline. Also: killing and restarting the recognizer mid-replay, signals, and
 the installed generator's output.
 """
@@ -266,9 +266,10 @@ def test_replay_into_installed_recognizer_in_both_modes(colcon_install, held_out
     assert window_accuracy >= 0.6, RESULTS
 
 
-def test_a_continuous_bag_is_cut_by_labels_exactly_as_the_engine_cuts_it(
-        colcon_install, held_out, tmp_path):
-    """mocap2bag's back-to-back bag into segment mode with label boundaries: node == engine."""
+@pytest.mark.parametrize('boundaries', ['labels', 'switching'])
+def test_a_continuous_bag_is_cut_exactly_as_the_engine_cuts_it(
+        colcon_install, held_out, tmp_path, boundaries):
+    """mocap2bag's back-to-back bag into segment mode with automatic boundaries: node == engine."""
     from fhmm_ros.mocap import Motion
     from fhmm_ros.mocap.bag import write_bag
     from fhmm_ros.core.engine import StreamRecognizer
@@ -280,7 +281,7 @@ def test_a_continuous_bag_is_cut_by_labels_exactly_as_the_engine_cuts_it(
     stored = write_bag(motions, bag)
     lib = load_library(lib_dir)
     engine = StreamRecognizer(lib, mode='segment', window_s=1.0, gap_s=0.5,
-                              boundaries='labels', threshold=THRESHOLD)
+                              boundaries=boundaries, threshold=THRESHOLD)
     expected = []
     for k, y in enumerate(np.concatenate([m.positions for m in motions])):
         closed = engine.push(stored[0]['start_ns'] * 1e-9 + k / 30.0, y)
@@ -292,7 +293,7 @@ def test_a_continuous_bag_is_cut_by_labels_exactly_as_the_engine_cuts_it(
     recorder = Recorder(['recognizer'])
     node = start(colcon_install, 'recognizer',
                  ['--ros-args', f'-p models_dir:={lib_dir}', '-p mode:=segment',
-                  '-p boundaries:=labels', '-p window_s:=1.0', '-p gap_s:=0.5',
+                  f'-p boundaries:={boundaries}', '-p window_s:=1.0', '-p gap_s:=0.5',
                   f'-p threshold:={THRESHOLD}', '-p qos.reliability:=reliable'],
                  tmp_path / 'node.log')
     try:
@@ -311,7 +312,8 @@ def test_a_continuous_bag_is_cut_by_labels_exactly_as_the_engine_cuts_it(
                  zip(recorder.scores['recognizer'], recorder.labels['recognizer'])]
     assert [x for _, x in published] == [x for _, x in expected]
     np.testing.assert_allclose([t for t, _ in published], [t for t, _ in expected], atol=1e-6)
-    RESULTS.update({'continuous_segments': len(published), 'continuous_takes': len(stored)})
+    RESULTS.update({f'continuous_segments_{boundaries}': len(published),
+                    'continuous_takes': len(stored)})
     print('\nE2E continuous', json.dumps(RESULTS))
     assert 'segment ' in (tmp_path / 'node.log').read_text(), 'no INFO line per segment'
 

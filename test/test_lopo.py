@@ -323,12 +323,18 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold,
     assert cont.continuous == record['continuous'] and set(record['continuous']) == {
         'switch', 'scale', 'entry'}
     assert cont.threshold == record['threshold']['continuous'] > -math.inf
+    cut = StreamRecognizer(back, mode='segment', boundaries='switching')
+    assert cut.continuous == record['segment_switching'] and set(
+        record['segment_switching']) == {'switch', 'scale', 'entry'}
     for p, f in report['folds'].items():
         r = f['results'][f['nested_choice']]
+        seg = r['segment_switching']
+        assert 0 <= seg['segments_right'] <= seg['segments'] and seg['takes'] == r['takes']
+        assert r['segment_switching_parameters']['scale'] in lopo.CONTINUOUS_GRID['scale']
         assert 0 <= r['continuous']['right'] <= r['continuous']['results']
         assert r['continuous']['results'] == r['window']['results']   # the same schedule
         assert r['continuous_parameters']['switch'] in lopo.CONTINUOUS_GRID['switch']
-    assert 'continuous' in text
+    assert 'continuous' in text and 'segment (switching)' in text
     with pytest.raises(ValueError, match='not the calibrated'):   # other settings
         lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')

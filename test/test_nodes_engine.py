@@ -263,3 +263,39 @@ def test_window_scales_come_from_the_library_record_unless_given(lib):
     for bad in ([], [1, 0], [1, float('nan')]):
         with pytest.raises(ValueError, match='window_scales'):
             StreamRecognizer(lib, window_scales=bad)
+
+
+def test_switching_boundaries_cut_where_the_switching_filter_changes_label(lib):
+    rng = np.random.default_rng(17)
+    X = np.concatenate([wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)])
+    engine = StreamRecognizer(lib, mode='segment', min_duration_s=0.0, boundaries='switching',
+                              switch=1e-3, scale=0.1)
+    assert engine.continuous == {'switch': 1e-3, 'scale': 0.1, 'entry': 'start'}
+    closed = []
+    for k, y in enumerate(X):
+        result = engine.push(1.0 + k / RATE, y)
+        assert engine.pending <= engine.delay
+        if result is not None:
+            closed.append(result)
+    closed.append(engine.end_segment())
+    assert [c.label for c in closed] == ['slow', 'fast', 'slow']
+    assert sum(c.frames for c in closed) == len(X)             # no frame lost or gained
+    cuts = np.cumsum([c.frames for c in closed])[:-1]
+    assert np.all(np.abs(cuts - [60, 120]) <= 15), cuts
+    k = 0
+    for c in closed:                  # each segment is scored whole, from the start states
+        seg = X[k:k + c.frames]
+        np.testing.assert_allclose(c.log_likelihoods,
+                                   [m.model.score(seg) / len(seg) for m in lib], rtol=1e-9)
+        k += c.frames
+
+
+def test_switching_boundaries_take_the_librarys_segment_record_else_its_continuous_one(lib):
+    both = {'continuous': {'switch': 1e-4, 'scale': 0.01, 'entry': 'uniform'},
+            'segment_switching': {'switch': 1e-2, 'scale': 0.1, 'entry': 'start'}}
+    only = {'continuous': both['continuous']}
+    for record, expected in ((both, both['segment_switching']), (only, only['continuous'])):
+        cal = Library(list(lib), records={'recognition': record})
+        engine = StreamRecognizer(cal, mode='segment', boundaries='switching')
+        assert engine.continuous == expected
+        assert StreamRecognizer(cal, mode='continuous').continuous == both['continuous']

@@ -98,8 +98,8 @@ def test_after_a_silence_a_stream_with_earlier_stamps_is_a_new_stream(node):
     assert node.stats.rejected == 0 and node.engine.restarts == 1
 
 
-@pytest.mark.parametrize('node', [{'mode': 'segment', 'boundaries': 'labels',
-                                   'gap_s': 30.0}], indirect=True)
+@pytest.mark.parametrize('node', [{'mode': 'segment', 'boundaries': b, 'gap_s': 30.0}
+                                  for b in ('labels', 'switching')], indirect=True)
 def test_segment_mode_cuts_a_continuous_stream_and_logs_each_segment(node):
     node, probe = node
     lines = Lines()

@@ -20,7 +20,12 @@ sliding window (window_s) also runs, and when its label changes to another one t
 for hold_s, the segment is cut lag_s before the change (a window label changes some time
 after the motion does: lag_s comes from the library's calibration, else half a window).
 To cut in the past, the segment scorer runs behind the stream by a bounded delay (hold + lag
-frames); results come that much later.
+frames); results come that much later. 'switching': continuous mode's switching filter runs
+beside the segment scorer, and a change of its label cuts the segment where the filter
+estimates the new run began (at most BACKDATE_S back, so the segment scorer runs BACKDATE_S
+behind); each segment is then scored whole from the models' start states, as with any
+segment. Its switch, scale and entry: the library's 'segment_switching' record, else its
+continuous ones.
 
 Window scales: the window (and the 'labels' boundary window) may be scored over several
 lengths at once, window_scales x window_s (e.g. 1 and 2): a model's score is the mean over
@@ -49,7 +54,7 @@ import numpy as np
 
 UNKNOWN = 'unknown'
 MODES = ('window', 'segment', 'continuous')
-BOUNDARIES = ('gap', 'labels')
+BOUNDARIES = ('gap', 'labels', 'switching')
 RECORD = 'recognition'   # the library index record holding the calibration
 # Continuous mode without a calibration record: a switch every ~30 s of 30 Hz frames, an
 # emission scale of 0.03 (30 correlated frames weigh like one) and entry at the start states.
@@ -113,10 +118,16 @@ def library_window_scales(library):
     return tuple(float(s) for s in record.get('window_scales') or (1.0,))
 
 
-def continuous_settings(library):
-    """Return the continuous mode's {'switch', 'scale', 'entry'}: the record's, else defaults."""
+def continuous_settings(library, key='continuous'):
+    """
+    Return a switching filter's {'switch', 'scale', 'entry'}: the record's, else defaults.
+
+    key 'continuous': continuous mode's; 'segment_switching': segment mode's switching
+    boundaries', else continuous mode's.
+    """
     record = dict(getattr(library, 'records', {}).get(RECORD) or {})
-    return {**CONTINUOUS_DEFAULTS, **dict(record.get('continuous') or {})}
+    own = record.get(key) or (record.get('continuous') if key != 'continuous' else None)
+    return {**CONTINUOUS_DEFAULTS, **dict(own or {})}
 
 
 def decide(labels, log_p, frames, threshold, stamp, offsets=None, start=None):
@@ -191,12 +202,14 @@ class StreamRecognizer:
                                            emission=emission)
         else:
             self._bank = BankScorer(models, n_filters=n_filters, emission=emission)
-        self._labeller = None
+        self._labeller = self._switcher = None
         self._continuous = None
-        if mode == 'continuous':
-            given = {'switch': switch, 'scale': scale, 'entry': entry}
+        given = {'switch': switch, 'scale': scale, 'entry': entry}
+        if mode == 'continuous' or self.boundaries == 'switching':
+            key = 'continuous' if mode == 'continuous' else 'segment_switching'
             self.continuous = {k: (v if given[k] is None else given[k])
-                               for k, v in continuous_settings(library).items()}
+                               for k, v in continuous_settings(library, key).items()}
+        if mode == 'continuous':
             self.scale = float(self.continuous['scale'])
             if not self.scale > 0:
                 raise ValueError(f'scale must be positive, got {self.scale!r}')
@@ -205,6 +218,13 @@ class StreamRecognizer:
                                                 self.scale, track_entry=True)
             self.window = window
             self.backdate = max(1, int(round(BACKDATE_S * self.rate)))
+        if self.boundaries == 'switching':
+            self._switcher = ContinuousScorer(models, self.continuous['switch'],
+                                              self.continuous['entry'], self.offsets,
+                                              float(self.continuous['scale']),
+                                              track_entry=True)
+            self.delay = max(1, int(round(BACKDATE_S * self.rate)))
+        self._auto = self.boundaries in ('labels', 'switching')
         if self.boundaries == 'labels':
             self._labeller = MultiWindowScorer(models, windows, n_filters=n_filters,
                                                emission=emission)
@@ -238,8 +258,11 @@ class StreamRecognizer:
             self._segment_sums = None     # (sum of predictives, sum of posteriors) of a segment
             self._label = None            # the current continuous label (index)
             self._cut = None              # a segment closed by a label change, for push()
+        if self._switcher is not None:
+            self._switcher.reset()
         if self._labeller is not None:
             self._labeller.reset()
+        if self._auto:
             self._pending = collections.deque()   # grid frames not yet in the segment bank
             self._fed = 0                         # grid index of the next frame to feed
             self._current_label = None            # the window label the segment stands for
@@ -253,7 +276,7 @@ class StreamRecognizer:
 
     def end_segment(self):
         """Close the current segment/window; return its Recognition if long enough."""
-        if self._labeller is not None:
+        if self._auto:
             while self._pending:
                 self._feed()
         if self._continuous is not None:
@@ -280,7 +303,7 @@ class StreamRecognizer:
     def _result(self):
         if self._continuous is not None:
             return self._continuous_result()
-        if self._labeller is not None:
+        if self._auto:
             stamp, start = self._stamp_of(self._fed - 1), self._stamp_of(self._first)
         else:
             start = self._stamp_of(self._k - self._n) if self._t0 is not None else None
@@ -306,7 +329,7 @@ class StreamRecognizer:
     @property
     def pending(self):
         """Return the frames received but not yet in the segment (labels boundaries)."""
-        return len(self._pending) if self._labeller is not None else 0
+        return len(self._pending) if self._auto else 0
 
     # -- samples -----------------------------------------------------------------------------
     def push(self, stamp, y):
@@ -332,7 +355,7 @@ class StreamRecognizer:
             closed = self.end_segment()
             if self.mode == 'window':     # a window just restarts; its results went out live
                 closed = None
-        elif self._labeller is not None and self._cut is not None:
+        elif self._auto and self._cut is not None:
             closed = self._close_at(self._cut)
         y = np.asarray(y, dtype=float)
         if self._prev is None:
@@ -358,7 +381,7 @@ class StreamRecognizer:
             frame = self._features.push(frame)
             if self._continuous is not None:
                 self._continuous_frame(frame)
-            elif self._labeller is None:
+            elif not self._auto:
                 self._log_p, self._n = self._bank.update(frame)
             else:
                 self._label_frame(frame)
@@ -372,9 +395,30 @@ class StreamRecognizer:
         self._fed += 1
 
     def _label_frame(self, frame):
-        """Window-label one grid frame; note a boundary; keep the segment `delay` behind."""
-        log_w, n_w = self._labeller.update(frame)
+        """Label one grid frame; note a boundary; keep the segment `delay` behind."""
         self._pending.append(frame)
+        if self._switcher is not None:
+            self._switch_frame(frame)
+        else:
+            self._window_label_frame(frame)
+        while len(self._pending) > self.delay and (self._cut is None or self._fed < self._cut):
+            self._feed()
+
+    def _switch_frame(self, frame):
+        """Filter one frame by the switching model; its label change cuts where the run began."""
+        posterior = self._switcher.update(self._bank.log_densities(frame))
+        label = int(np.argmax(posterior))
+        if self._current_label is None:
+            self._current_label = label
+        elif label != self._current_label:
+            if self._cut is None:
+                begun = int(round(self._switcher.run_start(label)))
+                self._cut = min(max(begun, self._fed, self._first + 1), self._k)
+            self._current_label = label
+
+    def _window_label_frame(self, frame):
+        """Window-label one frame; a new label holding hold frames cuts lag frames before it."""
+        log_w, n_w = self._labeller.update(frame)
         if n_w >= self.min_frames:
             label = int(np.argmax(log_w / n_w + self.offsets))
             if label != self._run_label:
@@ -385,8 +429,6 @@ class StreamRecognizer:
                     self._k - self._run_start + 1 >= self.hold):
                 self._cut = max(self._fed, self._run_start - self.lag, self._first + 1)
                 self._current_label = label
-        while len(self._pending) > self.delay and (self._cut is None or self._fed < self._cut):
-            self._feed()
 
     def _close_at(self, cut):
         """Close the segment before grid frame `cut`; the frames after it open the next."""

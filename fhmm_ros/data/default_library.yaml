@@ -51,6 +51,10 @@ recognition:
       continuous_segments: 192
       continuous_segment_take_accuracy: 0.9574
       continuous_boundary_error_median_s: 0.0667
+      switching_segment_accuracy: 0.9333
+      switching_segments: 180
+      switching_segment_take_accuracy: 0.984
+      switching_boundary_error_median_s: 0.0667
       false_unknown_takes: 0.0106
       false_label_takes: 0.9309
       false_label_window: 0.9595
@@ -91,8 +95,29 @@ recognition:
     - 1+2+4
     iterations: 100
     command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10 --windows 1 1+2 1+1.5+3 1+4 1+2+4 --cache
-      --jobs 1 (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
-      at window 1, session 5, --windows 1)'
+      --jobs 1, merged with the same at --windows 1+2 after segment mode''s switching boundaries were added
+      (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates at window
+      1, session 5)'
+    # segment mode with boundaries: switching (its parameters chosen on each fold's inner folds;
+    # the window scales do not change it): run at --windows 1+2
+    segment_switching:
+      switching_segment_accuracy: 0.9333
+      switching_segments: 180
+      switching_segment_take_accuracy: 0.984
+      switching_boundary_error_median_s: 0.0667
+      parameters_by_fold:
+        bd:
+          switch: 0.0001
+          scale: 0.1
+          entry: start
+        bk:
+          switch: 0.001
+          scale: 0.03
+          entry: start
+        dg:
+          switch: 0.0001
+          scale: 0.03
+          entry: start
     # nested over both stages: each fold picks by its inner folds among the 17 settings at
     # window 1 s and the window candidates of HMM-20 and HMM-15 + velocity 4x0.2 + t10
     nested_both_stages:

@@ -296,10 +296,10 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     order = stream_order(len(takes), seed)
     window_s, scales = window_spec(window_s)
     engine_options.setdefault('window_scales', scales)
+    engine_options.setdefault('boundaries', 'labels' if mode == 'segment' else 'gap')
     engine = StreamRecognizer(lib, mode=mode, window_s=window_s, min_duration_s=0.5,
                               threshold=threshold, offsets=offsets,
-                              boundaries='labels' if mode == 'segment' else 'gap',
-                              **engine_options)   # continuous: switch, scale, entry
+                              **engine_options)   # continuous, switching: switch, scale, entry
     bounds, results, segments = [], [], []
     k, last_publish = 0, -math.inf
     for i in order:
@@ -448,6 +448,7 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0):
     continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'continuous': continuous,
+            'segment_switching': choose_switching(folds, offsets, window_s, seed),
             'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best),
                           'continuous': _threshold(continuous_best)},
             'by_quantile': {q: {'segment': _threshold(seg_best, q),
@@ -479,6 +480,30 @@ def choose_continuous(folds, offsets, window_s=2.0, seed=0, grid=None):
                     best_scores = np.array([score for s in streams
                                             for _, _, score in counted_results(s)])
     return best, best_scores
+
+
+def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None):
+    """
+    Pick segment mode's switching-boundary parameters by the held-out folds' segment figures.
+
+    Returns {'switch', 'scale', 'entry'}: the best mean of segment accuracy plus take accuracy
+    (as the label boundaries' lag is chosen); ties keep the first of the grid.
+    """
+    grid = CONTINUOUS_GRID if grid is None else grid
+    best, best_value = None, -1.0
+    for switch in grid['switch']:
+        for scale in grid['scale']:
+            for entry in grid['entry']:
+                params = {'switch': switch, 'scale': scale, 'entry': entry}
+                figures = [segment_figures(run_stream(f['lib'], f['takes'], 'segment', offsets,
+                                                      -math.inf, window_s, seed,
+                                                      boundaries='switching', **params))
+                           for f in folds]
+                value = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
+                                       for g in figures]))
+                if value > best_value:
+                    best, best_value = params, value
+    return best
 
 
 # -- one outer fold ---------------------------------------------------------------------------
@@ -515,6 +540,11 @@ def evaluate_outer(lib, test, calib, window_s=2.0, seed=0, leave_out=True):
     segment = run_stream(lib, test, 'segment', offsets, -math.inf, window_s, seed,
                          lag_s=calib['lag_s'])
     out['segment'] = segment_figures(segment)
+    switching = calib.get('segment_switching') or calib.get('continuous') or CONTINUOUS_DEFAULTS
+    out['segment_switching'] = segment_figures(run_stream(
+        lib, test, 'segment', offsets, -math.inf, window_s, seed, boundaries='switching',
+        **switching))
+    out['segment_switching_parameters'] = dict(switching)
     params = calib.get('continuous') or CONTINUOUS_DEFAULTS
     continuous = run_stream(lib, test, 'continuous', offsets, -math.inf, window_s, seed,
                             **params)
@@ -664,6 +694,7 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
             'lag_s': calib['lag_s'],
             'continuous': calib['continuous'],
+            'segment_switching': calib['segment_switching'],
             'normaliser': normaliser, 'window_s': window_spec(window_s)[0],
             'window_scales': list(window_spec(window_s)[1]),
             'unknown_quantile': UNKNOWN_QUANTILE,
@@ -740,7 +771,7 @@ def summary(results):
         'boundary_error_median_s': float(np.median([s['boundary_error_median_s']
                                                     for s in seg])),
         'boundary_within_0.5s': float(np.mean([s['boundary_within_0.5s'] for s in seg])),
-        **cont,
+        **cont, **switching_summary(results),
         'false_unknown_takes': sum(r['false_unknown_takes'] for r in results) / max(takes, 1),
         'false_label_takes': sum(x['takes_labelled'] for x in lco) / max(
             sum(x['takes'] for x in lco), 1) if lco else math.nan,
@@ -780,6 +811,24 @@ def continuous_summary(results):
     }
 
 
+def switching_summary(results):
+    """Pool segment mode's switching-boundary figures over folds (NaN for older reports)."""
+    if not all('segment_switching' in r for r in results):
+        return {'switching_segment_accuracy': math.nan, 'switching_segments': 0,
+                'switching_segment_take_accuracy': math.nan,
+                'switching_boundary_error_median_s': math.nan}
+    seg = [r['segment_switching'] for r in results]
+    return {
+        'switching_segment_accuracy': sum(s['segments_right'] for s in seg) / max(
+            sum(s['segments'] for s in seg), 1),
+        'switching_segments': sum(s['segments'] for s in seg),
+        'switching_segment_take_accuracy': sum(s['takes_right'] for s in seg) / max(
+            sum(s['takes'] for s in seg), 1),
+        'switching_boundary_error_median_s': float(np.median(
+            [s['boundary_error_median_s'] for s in seg])),
+    }
+
+
 def summaries(report):
     """Return {setting key: summary over folds} plus 'nested' (each fold's own pick)."""
     keys = list(next(iter(report['folds'].values()))['results'])
@@ -795,10 +844,11 @@ def markdown(report):
     pct = '{:.1%}'.format
     lines = ['| setting (train / normaliser / window) | take | worst class | window | '
              'window, unknown on | segment (auto) | segment takes | boundary median s | '
+             'segment (switching) | switching takes | switching boundary median s | '
              'continuous | continuous, unknown on | continuous segments | continuous '
              'segment takes | continuous boundary median s | '
              'false unknown (takes / window) | false label (takes / window) |',
-             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
+             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     for key, v in s.items():
         name = '**nested: each fold picks by inner LOPO**' if key == 'nested' else key
         if key == report['choice']:
@@ -809,6 +859,9 @@ def markdown(report):
             f"{pct(v['window_accuracy'])} | {pct(v['window_accuracy_thresholded'])} | "
             f"{pct(v['segment_accuracy'])} ({v['segments']} segments) | "
             f"{pct(v['segment_take_accuracy'])} | {v['boundary_error_median_s']:.2f} | "
+            f"{pct(v['switching_segment_accuracy'])} ({v['switching_segments']} segments) | "
+            f"{pct(v['switching_segment_take_accuracy'])} | "
+            f"{v['switching_boundary_error_median_s']:.2f} | "
             f"{pct(v['continuous_accuracy'])} | {pct(v['continuous_accuracy_thresholded'])} | "
             f"{pct(v['continuous_segment_accuracy'])} ({v['continuous_segments']} segments) | "
             f"{pct(v['continuous_segment_take_accuracy'])} | "

@@ -73,7 +73,10 @@ class Recognizer(Node):
                   'the segment (segment mode) or restarts the window', low=0.01, high=3600.0)
         p.declare('boundaries', 'gap', f'Segment mode: what ends a segment, one of '
                   f'{BOUNDARIES}: gap = stamp gaps, silences and ~/reset; labels = also a '
-                  'change of the window label that holds for hold_s (a continuous stream)',
+                  'change of the window label that holds for hold_s; switching = also a '
+                  "change of the switching model's label, cut where its run began "
+                  '(parameters from the library calibration; segments come 2 s late). '
+                  'labels and switching are for continuous streams',
                   read_only=True, choices=BOUNDARIES)
         p.declare('hold_s', 0.3, 'boundaries:=labels: seconds a new window label must hold '
                   'before the segment is cut', read_only=True, low=0.01, high=60.0)
@@ -132,6 +135,7 @@ class Recognizer(Node):
                else '')
             + f', threshold {self.engine.threshold:.4g}'
             + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else '')
+            + (f' {self.engine.continuous}' if self.engine.boundaries == 'switching' else '')
             + (f', continuous {self.engine.continuous}' if p.get('mode') == 'continuous'
                else ''))
 
@@ -252,7 +256,7 @@ class Recognizer(Node):
 
     def _segment_stamp(self, closed, fallback):
         """Stamp a segment cut at a label change with its own last frame (it ends earlier)."""
-        if self.engine.boundaries != 'labels' or not 0 <= closed.stamp < 2 ** 31:
+        if self.engine.boundaries == 'gap' or not 0 <= closed.stamp < 2 ** 31:
             return fallback
         sec = int(math.floor(closed.stamp))
         stamp = type(fallback)() if fallback is not None else None

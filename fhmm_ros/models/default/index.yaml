@@ -14,6 +14,7 @@ recognition:
   threshold: {segment: -21.725226293590325, window: -28.890209586862273, continuous: -38.10658713317471}
   lag_s: 0.5
   continuous: {switch: 0.01, scale: 0.03, entry: start}
+  segment_switching: {switch: 0.001, scale: 0.03, entry: start}
   normaliser: none
   window_s: 1.0
   window_scales: [1.0, 2.0]
@@ -31,8 +32,9 @@ recognition:
       boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8787, continuous_false_unknown: 0.0138,
       continuous_false_label: 0.9354, continuous_accuracy: 0.844, continuous_accuracy_thresholded: 0.8328,
       continuous_segment_accuracy: 0.8698, continuous_segments: 192, continuous_segment_take_accuracy: 0.9574,
-      continuous_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
-      false_label_window: 0.9595}
+      continuous_boundary_error_median_s: 0.0667, switching_segment_accuracy: 0.9333, switching_segments: 180,
+      switching_segment_take_accuracy: 0.984, switching_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0106,
+      false_label_takes: 0.9309, false_label_window: 0.9595}
     nested: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
       window_accuracy: 0.8542, window_accuracy_thresholded: 0.8456, window_false_unknown: 0.0117, segment_accuracy: 0.8146,
       segment_take_accuracy: 0.9415, segment_time_accuracy: 0.794, segments: 205, true_boundaries: 164,
@@ -45,8 +47,18 @@ recognition:
     windows: [1.0, 1+2, 1+1.5+3, 1+4, 1+2+4]
     iterations: 100
     command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10 --windows 1 1+2 1+1.5+3 1+4 1+2+4 --cache
-      --jobs 1 (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
-      at window 1, session 5, --windows 1)'
+      --jobs 1, merged with the same at --windows 1+2 after segment mode''s switching boundaries were
+      added (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
+      at window 1, session 5)'
+    segment_switching:
+      switching_segment_accuracy: 0.9333
+      switching_segments: 180
+      switching_segment_take_accuracy: 0.984
+      switching_boundary_error_median_s: 0.0667
+      parameters_by_fold:
+        bd: {switch: 0.0001, scale: 0.1, entry: start}
+        bk: {switch: 0.001, scale: 0.03, entry: start}
+        dg: {switch: 0.0001, scale: 0.03, entry: start}
     nested_both_stages: {take_accuracy: 0.984, take_right: 185, worst_class: sneak2StepsLStart, window_accuracy: 0.8445,
       segment_accuracy: 0.8141, segment_take_accuracy: 0.9202, continuous_accuracy: 0.841, continuous_segment_accuracy: 0.8541}
     stage_1:
