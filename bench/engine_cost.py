@@ -5,7 +5,8 @@ The baseline is the engine and the default library as committed at --baseline RE
 git archive), loaded in this same process, on the same kind of stream (a random walk in the
 joint space): window mode (a result every frame, as
 publish_rate_hz:=0), segment mode with gap boundaries and, for this engine only, segment mode
-with label boundaries (window labeller + segment scorer) and continuous mode (the switching
+with label boundaries (window labeller + segment scorer), segment mode with switching
+boundaries (switching filter + segment scorer) and continuous mode (the switching
 filter, a result every frame), the last column its ratio to this engine's window mode on
 the same library (the continuous mode's target: <= 1.5x). Each library's cases are timed
 round-robin --repeat times: µs/frame is each case's fastest run (the least disturbed by other
@@ -105,6 +106,7 @@ def main(argv=None):
                  ('segment, gap', {'mode': 'segment'}, False),
                  (f'segment, labels ({w_name} s)', {'mode': 'segment', 'window_s': w,
                                                     'boundaries': 'labels'}, False),
+                 ('segment, switching', {'mode': 'segment', 'boundaries': 'switching'}, False),
                  ('continuous', {'mode': 'continuous', 'window_s': w}, True)]
         runs = {label: [] for label, _, _ in cases}
         for _ in range(max(1, args.repeat)):

@@ -4,8 +4,8 @@ Property-based fuzzing of the recognizer's stream logic (StreamRecognizer, no RO
 Any sequence of stamps (on time, repeated, a little or far back, jumping, at any magnitude a
 ROS stamp can have) with joint vectors: the engine refuses exactly the stamps the rule in
 docs/ros.md refuses, puts the accepted ones on the 30 Hz grid from each segment's first stamp,
-keeps the window within its bounds, never does more than gap_s of frames for one sample, and
-after a restart scores a clean motion exactly as a fresh engine does.
+keeps the (longest) window within its bounds, never does more than gap_s of frames for one
+sample, and after a restart scores a clean motion exactly as a fresh engine does.
 """
 import math
 
@@ -49,7 +49,7 @@ def grid_frames(first, stamp):
 
 def check_stream(mode, start, step_list):
     eng = engine(mode)
-    window = int(round(WINDOW_S * RATE))
+    window = int(round(max(eng.window_scales) * WINDOW_S * RATE))   # the longest window's
     stride = window // N_FILTERS
     last, first, stamp = None, None, start
     for k, step in enumerate(step_list):

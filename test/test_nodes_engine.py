@@ -77,6 +77,13 @@ def test_window_length_stays_within_its_bounds(lib):
         engine.push(1.0 + k / RATE, y)
         if k >= 30:
             assert 23 <= engine.frames <= 30
+    scaled = StreamRecognizer(lib, mode='window', window_s=1.0, window_scales=(1, 2),
+                              n_filters=4, min_duration_s=0.0)
+    for k, y in enumerate(wave(2.0, 150, np.random.default_rng(4))):
+        scaled.push(1.0 + k / RATE, y)
+        assert scaled.frames <= min(k + 1, 60)     # the longest window's
+        if k >= 60:
+            assert 45 <= scaled.frames
 
 
 def test_a_stamp_gap_closes_the_segment(lib):
