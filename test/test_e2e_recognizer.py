@@ -6,8 +6,8 @@ A small library is trained on a few takes per class; other takes of the same cla
 go by stamps) into the installed recognizer in window and segment mode. Labels recorded from
 the topics are compared with the truth the bag records. The same takes back to back (one
 continuous stream) in segment mode with label and with switching boundaries: the node cuts
-and labels as the engine does offline. Also: killing and restarting the recognizer mid-replay, signals, and
-the installed generator's output.
+and labels as the engine does offline. Also: killing and restarting the recognizer
+mid-replay, signals, and the installed generator's output.
 """
 import json
 import os
