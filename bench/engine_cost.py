@@ -103,6 +103,8 @@ def main(argv=None):
         scales = record.get('window_scales') or [1.0]     # the engine takes the record's
         w_name = '+'.join(f'{w * x:g}' for x in scales)
         cases = [(f'window {w_name} s', {'mode': 'window', 'window_s': w}, True),
+                 (f'window {w:g} s, one scale', {'mode': 'window', 'window_s': w,
+                                                 'window_scales': [1.0]}, True),
                  ('segment, gap', {'mode': 'segment'}, False),
                  (f'segment, labels ({w_name} s)', {'mode': 'segment', 'window_s': w,
                                                     'boundaries': 'labels'}, False),
