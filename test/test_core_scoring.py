@@ -10,16 +10,10 @@ import numpy as np
 import pytest
 from scipy import stats
 from scipy.special import logsumexp
+from streams import JOINTS, RATE, wave
 import yaml
 
-RATE = 30.0
-JOINTS = ('a', 'b', 'c')
 T5 = Emission(5.0)
-
-
-def wave(freq, frames, rng, phase=0.0):
-    t = np.arange(frames)[:, None] / RATE
-    return np.sin(2 * np.pi * freq * t + phase + np.arange(3)) + rng.normal(0, 0.05, (frames, 3))
 
 
 def fitted(kind, seed=0):

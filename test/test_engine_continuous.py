@@ -7,16 +7,10 @@ from fhmm_ros.library import Library, MotionModel
 from hypothesis import given
 import numpy as np
 import pytest
+from streams import JOINTS, RATE, wave
 from test_fuzz_engine import CLEAN, FUZZ, GAP_S, LIB as SHIPPED, stamp_streams
 
-RATE = 30.0
-JOINTS = ('a', 'b', 'c')
 SHIFT = {'slow': 0.0, 'fast': 1.5}    # the two motions differ in pose as well as speed
-
-
-def wave(freq, frames, rng, phase=0.0):
-    t = np.arange(frames)[:, None] / RATE
-    return np.sin(2 * np.pi * freq * t + phase + np.arange(3)) + rng.normal(0, 0.05, (frames, 3))
 
 
 @pytest.fixture(scope='module')

@@ -8,16 +8,10 @@ from fhmm_ros.mocap.motion import Motion
 from fhmm_ros.training.build import train_library
 import numpy as np
 import pytest
+from streams import JOINTS, RATE, wave
 import yaml
 
-RATE = 30.0
-JOINTS = ('a', 'b', 'c')
 VEL = FeatureMap(4, 0.1)
-
-
-def wave(freq, frames, rng, phase=0.0):
-    t = np.arange(frames)[:, None] / RATE
-    return np.sin(2 * np.pi * freq * t + phase + np.arange(3)) + rng.normal(0, 0.05, (frames, 3))
 
 
 def test_velocity_is_the_causal_difference_over_the_span_with_the_first_frame_repeated():

@@ -4,14 +4,7 @@ from fhmm_ros.core.engine import Rejected, StreamRecognizer
 from fhmm_ros.library import Library, MotionModel
 import numpy as np
 import pytest
-
-RATE = 30.0
-JOINTS = ('a', 'b', 'c')
-
-
-def wave(freq, frames, rng, phase=0.0):
-    t = np.arange(frames)[:, None] / RATE
-    return np.sin(2 * np.pi * freq * t + phase + np.arange(3)) + rng.normal(0, 0.05, (frames, 3))
+from streams import JOINTS, RATE, wave
 
 
 @pytest.fixture(scope='module')
