@@ -6,6 +6,7 @@ the recognizer's engine).
 """
 from dataclasses import asdict
 import math
+import pathlib
 
 from fhmm_ros.core import GaussianHMM
 from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, RECORD, StreamRecognizer
@@ -82,6 +83,8 @@ def test_a_cached_fold_library_is_scored_by_the_settings_emission(tmp_path):
     t = lopo.Settings(**lopo.parse_settings('hmm:3@0.03+t5'))
     folder = tmp_path / f'hmm-{lopo.fingerprint(t, takes)}'
     save_library(folder, [MotionModel('a', model, ('j0', 'j1'), 30.0)])
+    from fhmm_ros.experiments import provenance
+    (folder / lopo.TRAINED_BY).write_text(provenance.training_code())   # made by this code
     lib = lopo.fold_library(takes, t, tmp_path)
     assert lib.emission == Emission(5.0) and load_library(folder).emission.gaussian
     assert lopo.take_scores(lib, takes)[0, 0] == pytest.approx(Emission(5.0).score(model, X) / 40)
@@ -148,6 +151,33 @@ def fold(hdm05_root, tmp_path_factory):
 
 
 @pytest.mark.slow
+def test_a_cached_fold_library_trained_by_other_code_is_retrained_unless_reuse_is_asked(
+        fold, tmp_path, monkeypatch):
+    from fhmm_ros.experiments import provenance
+    takes = [t for t in fold['train'] if t[0] in ('squat1Reps', 'hopBothLegs1hops')]
+    tiny = lopo.Settings(kind='hmm', chains=1, states=3, iterations=2, min_covar=0.03)
+    first = lopo.fold_library(takes, tiny, tmp_path)
+    stamp = pathlib.Path(first.path) / lopo.TRAINED_BY
+    assert stamp.read_text().strip() == provenance.training_code()
+    trained = []
+    real = lopo.train_models
+    monkeypatch.setattr(lopo, 'train_models', lambda *a, **k: trained.append(1) or real(*a, **k))
+    lopo.fold_library(takes, tiny, tmp_path)
+    assert trained == []                                   # same code: the cache is used
+    stamp.write_text('another-code\n')
+    reuse = lopo.FoldCache(tmp_path, reuse_stale=True)
+    lopo.fold_library(takes, tiny, reuse)
+    assert trained == [] and reuse.stale == [str(first.path)]     # reused, and counted
+    lopo.fold_library(takes, lopo.dataclasses.replace(tiny, emission_dof=10.0), reuse)
+    assert reuse.stale == [str(first.path)]                # counted once per library
+    again = lopo.fold_library(takes, tiny, lopo.FoldCache(tmp_path))
+    assert trained == [1] and stamp.read_text().strip() == provenance.training_code()
+    assert again.labels == first.labels
+    stamp.unlink()                                         # a cache from before the stamp
+    lopo.fold_library(takes, tiny, tmp_path)
+    assert trained == [1, 1]
+
+
 def test_fold_libraries_are_cached_and_trained_on_the_training_performers(fold):
     again = lopo.fold_library(fold['train'], SMALL, fold['cache'])
     assert again.path == fold['lib'].path

@@ -19,19 +19,22 @@ comes from the outer folds' held-out scores (its performers are all of them).
 
 Training goes through train_models() only, so it can be re-pointed to another training
 layer in one place. Fold libraries are cached by a hash of (settings, training takes and
-their frames) in a cache folder: a changed retargeting or setting trains afresh.
+their frames) in a cache folder: a changed retargeting or setting trains afresh, and so does
+changed training code (each cached library records its code's hash; FoldCache).
 """
 import dataclasses
 from dataclasses import asdict, dataclass
 import hashlib
 import json
 import math
+import os
 import pathlib
 import re
 
 from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, StreamRecognizer, UNKNOWN
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
+from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
 import numpy as np
 from scipy.optimize import minimize
@@ -221,19 +224,48 @@ def train_models(takes, settings, out, jobs=1):
         f'{", ".join(performers(takes))}')
 
 
+class FoldCache(os.PathLike):
+    """
+    A fold-library cache folder, and whether libraries trained by other code may be reused.
+
+    Each cached library records the training code's hash (provenance.training_code()) in
+    TRAINED_BY. One without it, or with another, is retrained, unless reuse_stale: then it is
+    reused and listed in `stale` (a report says how many). A plain path means no reuse.
+    """
+
+    def __init__(self, path, reuse_stale=False):
+        self.path = pathlib.Path(path)
+        self.reuse_stale = bool(reuse_stale)
+        self.stale = []
+
+    def __fspath__(self):
+        return str(self.path)
+
+
+TRAINED_BY = 'trained_by.txt'
+
+
 def fold_library(takes, settings, cache, jobs=1):
     """
     Return the library trained on takes with settings, from the cache when it is there.
 
     Fold libraries are cached as trained (their frames scored as Gaussians); the settings'
     emission is applied on loading, so settings differing only in it share one training.
+    A cached library trained by other code is retrained (see FoldCache).
     """
     folder = pathlib.Path(cache) / f'{settings.kind}-{fingerprint(settings, takes)}'
-    if (folder / 'index.yaml').is_file():
+    code = provenance.training_code()
+    stamp = folder / TRAINED_BY
+    made_by = stamp.read_text(encoding='utf-8').strip() if stamp.is_file() else None
+    reuse = getattr(cache, 'reuse_stale', False)
+    if (folder / 'index.yaml').is_file() and (made_by == code or reuse):
+        if made_by != code and str(folder) not in cache.stale:
+            cache.stale.append(str(folder))
         lib = load_library(folder)
     else:
         lib = train_models(takes, dataclasses.replace(settings, emission_dof=None), folder,
                            jobs=jobs)
+        stamp.write_text(code + '\n', encoding='utf-8')
     return lib.scored_by(settings.emission)
 
 
@@ -681,6 +713,7 @@ def merge(reports):
         for k, r in f['results'].items():
             rank[k] = rank.get(k, 0.0) + sum(r['inner'].values())
     merged['choice'] = max(rank, key=rank.get)
+    merged['stale_cache_reused'] = sum(r.get('stale_cache_reused', 0) for r in reports)
     merged.pop('summaries', None)
     return merged
 
@@ -878,6 +911,10 @@ def markdown(report):
                      f"{pct(v['false_unknown_window'])} | {pct(v.get('false_label_takes'))} | "
                      f"{pct(v.get('false_label_window'))} |")
     lines.append('')
+    if report.get('stale_cache_reused'):
+        lines.append(f"{report['stale_cache_reused']} fold libraries were trained by other "
+                     'code than this run (reused with --reuse-stale-cache).')
+        lines.append('')
     lines.append('Nested picks: ' + '; '.join(f'{p}: {f["nested_choice"]}'
                                               for p, f in report['folds'].items()))
     picks = [f['results'][f['nested_choice']].get('continuous_parameters')

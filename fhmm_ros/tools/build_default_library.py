@@ -62,6 +62,12 @@ def description(s):
             'fhmm_ros.tools.build_default_library.')
 
 
+def lopo_cache(folder, reuse_stale):
+    """Return the fold cache at folder (lopo.FoldCache), reusing stale libraries if asked."""
+    from fhmm_ros.experiments import lopo
+    return lopo.FoldCache(folder, reuse_stale)
+
+
 def calibrate(out, data, s, cache, jobs):
     """Write the recognition record (unknown thresholds, window, cut lag) by LOPO folds."""
     from fhmm_ros.experiments import lopo
@@ -92,6 +98,9 @@ def main(argv=None):
     p.add_argument('--cache', type=pathlib.Path, default=None,
                    help='folder of the fold libraries the calibration trains (default: a '
                    'temporary one)')
+    p.add_argument('--reuse-stale-cache', action='store_true',
+                   help='reuse cached fold libraries trained by other code instead of '
+                   'retraining them (see evaluate_lopo)')
     add_runner_arguments(p, jobs=2)
     args = p.parse_args(argv)
     data_root = args.data or find_hdm05()
@@ -108,7 +117,8 @@ def main(argv=None):
             lib = train_with_settings(data, args.out, s, jobs=runner, progress=not args.quiet,
                                       attribution=ATTRIBUTION, description=description(s))
         if s.get('recognition'):
-            calibrate(args.out, data, s, args.cache, args.jobs)
+            cache = args.cache and lopo_cache(args.cache, args.reuse_stale_cache)
+            calibrate(args.out, data, s, cache, args.jobs)
     except (ValueError, OSError, RuntimeError) as exc:
         print(f'build_default_library: error: {exc}', file=sys.stderr)
         return 1

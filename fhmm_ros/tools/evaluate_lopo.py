@@ -7,11 +7,13 @@ Leave-one-performer-out evaluation: recognise performers the models never saw.
         --calibrate fhmm_ros/models/default     # write the recognition record into a library
 
 Each setting is KIND:[CHAINSx]STATES@VARIANCE_FLOOR. Fold libraries are cached by a hash of
-the settings and the training takes, so re-scoring reuses them. --calibrate writes the
-calibration (per-model offsets, unknown thresholds per mode, window length, how it was
-chosen and the LOPO figures of the choice) into that library's index as the 'recognition'
-record, which the recognizer node reads; the library must have been trained with the same
-settings on every performer. See fhmm_ros.experiments.lopo and docs/results.md.
+the settings and the training takes, so re-scoring reuses them; one trained by other code (its
+recorded training-code hash differs) is retrained unless --reuse-stale-cache. --calibrate
+writes the calibration (per-model offsets, unknown thresholds per mode, window length, how it
+was chosen and the LOPO figures of the choice) into that library's index as the
+'recognition' record, which the recognizer node reads; the library must have been trained
+with the same settings on every performer. See fhmm_ros.experiments.lopo and
+docs/results.md.
 """
 import argparse
 import json
@@ -50,6 +52,10 @@ def parser():
                    help='window lengths (s) to compare for window mode (default 2); 1+2 '
                    "scores a 1 s and a 2 s window together (the engine's window_scales)")
     p.add_argument('--cache', default='/tmp/lopo_cache', help='fold library cache folder')
+    p.add_argument('--reuse-stale-cache', action='store_true',
+                   help='reuse cached fold libraries trained by other code (another training '
+                   'code hash, or none recorded) instead of retraining them; the report '
+                   'counts them')
     p.add_argument('--jobs', type=int, default=1, help='models trained in parallel')
     p.add_argument('--out', help='write every figure as JSON here')
     p.add_argument('--markdown', help='write the summary tables here')
@@ -78,8 +84,13 @@ def main(argv=None):
 
     try:
         takes = lopo.load_takes(args.data)
-        report = lopo.run(takes, candidates, args.normalisers, args.windows, args.cache,
+        cache = args.cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
+        report = lopo.run(takes, candidates, args.normalisers, args.windows, cache,
                           args.jobs, args.seed, say)
+        report['stale_cache_reused'] = len(cache.stale)
+        if cache.stale:
+            say(f'{len(cache.stale)} cached fold libraries were trained by other code '
+                '(--reuse-stale-cache): their figures may differ from a fresh run')
         if args.merge:
             earlier = [json.loads(pathlib.Path(f).read_text(encoding='utf-8'))
                        for f in args.merge]
