@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy import stats
 from scipy.special import logsumexp
-from streams import JOINTS, RATE, wave
+from streams import feed, JOINTS, RATE, wave
 import yaml
 
 T5 = Emission(5.0)
@@ -173,8 +173,7 @@ def test_the_bank_filters_the_same_densities_and_scores(kind):
 def test_the_stream_engine_scores_frames_by_the_librarys_emission(t_lib):
     X = wave(2.0, 45, np.random.default_rng(1))
     engine = StreamRecognizer(t_lib, mode='segment', min_duration_s=0.0)
-    for k, y in enumerate(X):
-        engine.push(1.0 + k / RATE, y)
+    feed(engine, X)
     result = engine.end_segment()
     exact = np.array([T5.score(m.model, X) / len(X) for m in t_lib])
     assert result.label == 'fast'
@@ -184,8 +183,7 @@ def test_the_stream_engine_scores_frames_by_the_librarys_emission(t_lib):
 def test_window_mode_enters_the_chains_anywhere_under_the_librarys_emission(t_lib):
     X = wave(2.0, 45, np.random.default_rng(1))
     engine = StreamRecognizer(t_lib, mode='window', window_s=1.0, min_duration_s=0.0)
-    for k, y in enumerate(X):
-        engine.push(1.0 + k / RATE, y)
+    feed(engine, X)
     result = engine.current()
     n = result.frames
     assert 0 < n <= 30

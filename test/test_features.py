@@ -8,7 +8,7 @@ from fhmm_ros.mocap.motion import Motion
 from fhmm_ros.training.build import train_library
 import numpy as np
 import pytest
-from streams import JOINTS, RATE, wave
+from streams import feed, JOINTS, RATE, wave
 import yaml
 
 VEL = FeatureMap(4, 0.1)
@@ -94,8 +94,7 @@ def test_models_observing_different_features_cannot_share_a_library(velocity_lib
 def test_the_stream_engine_scores_what_the_models_observe(velocity_lib):
     X = wave(2.0, 45, np.random.default_rng(1))
     engine = StreamRecognizer(velocity_lib, mode='segment', min_duration_s=0.0)
-    for k, y in enumerate(X):
-        engine.push(1.0 + k / RATE, y)
+    feed(engine, X)
     result = engine.end_segment()
     Y = VEL.transform(X, RATE)
     exact = np.array([m.model.score(Y) / len(Y) for m in velocity_lib])
@@ -103,8 +102,7 @@ def test_the_stream_engine_scores_what_the_models_observe(velocity_lib):
     assert result.label == 'fast' and velocity_lib.labels[int(np.argmax(exact))] == 'fast'
     np.testing.assert_allclose(result.log_likelihoods[1], exact[1], rtol=1e-10)
     assert exact[1] - 50 > exact[0] >= result.log_likelihoods[0] - 1e-9
-    for k, y in enumerate(X):      # a new segment: its velocities start afresh
-        engine.push(10.0 + k / RATE, y)
+    feed(engine, X, start=10.0)      # a new segment: its velocities start afresh
     np.testing.assert_allclose(engine.end_segment().log_likelihoods, result.log_likelihoods,
                                rtol=1e-10)
 

@@ -4,7 +4,7 @@ from fhmm_ros.core.engine import Rejected, StreamRecognizer
 from fhmm_ros.library import Library, MotionModel
 import numpy as np
 import pytest
-from streams import JOINTS, RATE, wave
+from streams import feed, JOINTS, RATE, wave
 
 
 @pytest.fixture(scope='module')
@@ -16,15 +16,6 @@ def lib():
         model = FactorialHMM(n_chains=2, n_states=4, n_iter=10, random_state=0).fit(X)
         models.append(MotionModel(label, model, JOINTS, RATE))
     return Library(models)
-
-
-def feed(engine, X, rate=RATE, start=1.0):
-    closed = []
-    for k, y in enumerate(X):
-        result = engine.push(start + k / rate, y)
-        if result is not None:
-            closed.append(result)
-    return closed
 
 
 def test_segment_scores_equal_batch_scores(lib):

@@ -209,20 +209,18 @@ class StreamRecognizer:
             key = 'continuous' if mode == 'continuous' else 'segment_switching'
             self.continuous = {k: (v if given[k] is None else given[k])
                                for k, v in continuous_settings(library, key).items()}
-        if mode == 'continuous':
             self.scale = float(self.continuous['scale'])
             if not self.scale > 0:
                 raise ValueError(f'scale must be positive, got {self.scale!r}')
-            self._continuous = ContinuousScorer(models, self.continuous['switch'],
-                                                self.continuous['entry'], self.offsets,
-                                                self.scale, track_entry=True)
+            switching = ContinuousScorer(models, self.continuous['switch'],
+                                         self.continuous['entry'], self.offsets, self.scale,
+                                         track_entry=True)
+        if mode == 'continuous':
+            self._continuous = switching
             self.window = window
             self.backdate = max(1, int(round(BACKDATE_S * self.rate)))
         if self.boundaries == 'switching':
-            self._switcher = ContinuousScorer(models, self.continuous['switch'],
-                                              self.continuous['entry'], self.offsets,
-                                              float(self.continuous['scale']),
-                                              track_entry=True)
+            self._switcher = switching
             self.delay = max(1, int(round(BACKDATE_S * self.rate)))
         self._auto = self.boundaries in ('labels', 'switching')
         if self.boundaries == 'labels':

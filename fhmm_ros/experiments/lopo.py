@@ -794,15 +794,9 @@ def summary(results):
         'window_accuracy': pooled['window'],
         'window_accuracy_thresholded': pooled['window_thresholded'],
         'window_false_unknown': win_unknown,
-        'segment_accuracy': sum(s['segments_right'] for s in seg) / max(
-            sum(s['segments'] for s in seg), 1),
-        'segment_take_accuracy': sum(s['takes_right'] for s in seg) / max(
-            sum(s['takes'] for s in seg), 1),
+        **pooled_segments(seg, ''),
         'segment_time_accuracy': float(np.mean([s['time_accuracy'] for s in seg])),
-        'segments': sum(s['segments'] for s in seg),
         'true_boundaries': sum(s['true_boundaries'] for s in seg),
-        'boundary_error_median_s': float(np.median([s['boundary_error_median_s']
-                                                    for s in seg])),
         'boundary_within_0.5s': float(np.mean([s['boundary_within_0.5s'] for s in seg])),
         **cont, **switching_summary(results),
         'false_unknown_takes': sum(r['false_unknown_takes'] for r in results) / max(takes, 1),
@@ -834,12 +828,19 @@ def continuous_summary(results):
         'continuous_accuracy': sum(r['continuous']['right'] for r in results) / max(n, 1),
         'continuous_accuracy_thresholded': sum(r['continuous_thresholded']['right']
                                                for r in results) / max(n, 1),
-        'continuous_segment_accuracy': sum(s['segments_right'] for s in seg) / max(
+        **pooled_segments(seg, 'continuous_'),
+    }
+
+
+def pooled_segments(seg, prefix):
+    """Pool segment_figures of folds: accuracy, count, take accuracy, median boundary error."""
+    return {
+        f'{prefix}segment_accuracy': sum(s['segments_right'] for s in seg) / max(
             sum(s['segments'] for s in seg), 1),
-        'continuous_segments': sum(s['segments'] for s in seg),
-        'continuous_segment_take_accuracy': sum(s['takes_right'] for s in seg) / max(
+        f'{prefix}segments': sum(s['segments'] for s in seg),
+        f'{prefix}segment_take_accuracy': sum(s['takes_right'] for s in seg) / max(
             sum(s['takes'] for s in seg), 1),
-        'continuous_boundary_error_median_s': float(np.median(
+        f'{prefix}boundary_error_median_s': float(np.median(
             [s['boundary_error_median_s'] for s in seg])),
     }
 
@@ -850,16 +851,7 @@ def switching_summary(results):
         return {'switching_segment_accuracy': math.nan, 'switching_segments': 0,
                 'switching_segment_take_accuracy': math.nan,
                 'switching_boundary_error_median_s': math.nan}
-    seg = [r['segment_switching'] for r in results]
-    return {
-        'switching_segment_accuracy': sum(s['segments_right'] for s in seg) / max(
-            sum(s['segments'] for s in seg), 1),
-        'switching_segments': sum(s['segments'] for s in seg),
-        'switching_segment_take_accuracy': sum(s['takes_right'] for s in seg) / max(
-            sum(s['takes'] for s in seg), 1),
-        'switching_boundary_error_median_s': float(np.median(
-            [s['boundary_error_median_s'] for s in seg])),
-    }
+    return pooled_segments([r['segment_switching'] for r in results], 'switching_')
 
 
 def summaries(report):
