@@ -103,17 +103,52 @@ def test_library_calibration_sets_the_parameters_and_the_threshold(lib):
               'threshold': {'continuous': 1e9, 'window': 0.0}}
     cal = Library(list(lib), records={'recognition': record})
     engine = StreamRecognizer(cal, mode='continuous', min_duration_s=0.0)
-    assert engine.continuous == record['continuous'] and engine.threshold == 1e9
+    assert engine.continuous == {**record['continuous'], 'end_switch': None}
+    assert engine.threshold == 1e9
     _, live = feed(engine, wave(2.0, 20, np.random.default_rng(6)) + SHIFT['fast'])
     last = live[-1]
     assert last.label == 'unknown' and last.best == lib.labels[int(np.argmax(last.posterior))]
     assert last.best_score == last.scores[lib.labels.index(last.best)] < 1e9
     own = StreamRecognizer(cal, mode='continuous', switch=0.1, scale=1.0, threshold=-1e9)
-    assert own.continuous == {'switch': 0.1, 'scale': 1.0, 'entry': 'uniform'}
+    assert own.continuous == {'switch': 0.1, 'scale': 1.0, 'entry': 'uniform', 'end_switch': None}
     with pytest.raises(ValueError, match='scale'):
         StreamRecognizer(lib, mode='continuous', scale=0.0)
     with pytest.raises(ValueError, match='switch'):
         StreamRecognizer(lib, mode='continuous', switch=1.0)
+
+
+def test_an_end_switch_uses_each_models_stored_end_states(lib):
+    """end_switch: the filter's hazard is high at the end states the library recorded per model."""
+    ends = {'slow': [[3, 1, 0.7], [3, 3, 0.3]], 'fast': [[2, 3, 1.0]]}
+    with_ends = Library([MotionModel(m.label, m.model, m.joint_names, m.rate_hz,
+                                     provenance={'end_states': ends[m.label]}) for m in lib])
+    record = {'continuous': {'switch': 1e-4, 'scale': 0.2, 'entry': 'start', 'end_switch': 0.05}}
+    cal = Library(list(with_ends), records={'recognition': record})
+    X = np.concatenate([wave(0.5, 40, np.random.default_rng(7)),
+                        wave(2.0, 40, np.random.default_rng(8)) + SHIFT['fast']])
+    engine = StreamRecognizer(cal, mode='continuous', window_s=0.5, min_duration_s=0.0)
+    assert engine.continuous == record['continuous']
+    models = [m.model for m in lib]
+    weights = []
+    for m in models:
+        w = np.zeros(16)
+        for i, j, x in ends[lib.labels[len(weights)]]:
+            w[4 * i + j] = x
+        weights.append(w)
+    oracle = ContinuousScorer(models, 1e-4, 'start', scale=0.2, end_switch=0.05,
+                              end_weights=weights)
+    plain = ContinuousScorer(models, 1e-4, 'start', scale=0.2)
+    _, live = feed(engine, X)
+    differs = False
+    for y, result in zip(X, live):
+        log_bs = [frame_log_densities(m, y) for m in models]
+        post = oracle.update(log_bs)
+        differs |= not np.allclose(plain.update(log_bs), post, atol=1e-6)
+        np.testing.assert_allclose(result.posterior, post, rtol=0, atol=1e-12)
+    assert differs        # the end states change the filter
+    # the segment mode's switching boundaries take the same record key's fallback
+    seg = StreamRecognizer(cal, mode='segment', boundaries='switching')
+    assert seg.continuous == record['continuous']
 
 
 @FUZZ

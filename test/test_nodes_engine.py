@@ -261,7 +261,8 @@ def test_switching_boundaries_cut_where_the_switching_filter_changes_label(lib):
     X = np.concatenate([wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)])
     engine = StreamRecognizer(lib, mode='segment', min_duration_s=0.0, boundaries='switching',
                               switch=1e-3, scale=0.1)
-    assert engine.continuous == {'switch': 1e-3, 'scale': 0.1, 'entry': 'start'}
+    assert engine.continuous == {'switch': 1e-3, 'scale': 0.1, 'entry': 'start',
+                                 'end_switch': None}
     closed = []
     for k, y in enumerate(X):
         result = engine.push(1.0 + k / RATE, y)
@@ -288,5 +289,6 @@ def test_switching_boundaries_take_the_librarys_segment_record_else_its_continuo
     for record, expected in ((both, both['segment_switching']), (only, only['continuous'])):
         cal = Library(list(lib), records={'recognition': record})
         engine = StreamRecognizer(cal, mode='segment', boundaries='switching')
-        assert engine.continuous == expected
-        assert StreamRecognizer(cal, mode='continuous').continuous == both['continuous']
+        assert engine.continuous == {**expected, 'end_switch': None}
+        assert StreamRecognizer(cal, mode='continuous').continuous == {
+            **both['continuous'], 'end_switch': None}

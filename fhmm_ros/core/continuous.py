@@ -24,6 +24,17 @@ s_t = s, y_1..t] follows the same two paths, the emission cancelling in the rati
                              + (rho / C) entry_c(s) t
 
 and E[start of the run | c_t = c, y_1..t] = sum_s P(s_t = s | c_t = c, y_1..t) m_t(c, s).
+Exits (end_switch, end_weights): motions played back to back end before the next one starts,
+and most end where their training takes did (durations.end_states). With end_switch set, the
+hazard depends on the state: rho_c(s) = rho + (end_switch - rho) e_c(s), e_c the model's end
+weights scaled
+to a maximum of 1 (none given: 1 everywhere), so a run is cut cheaply once its model has
+reached an end state and dearly inside it (a motion's own later phases are not taken for the
+start of another). The switch mass is then S_t = sum_c,s rho_c(s) alpha_{t-1}(c, s):
+
+    alpha_t(c, s) = b_c(y_t, s) [(A_c' ((1 - rho_c) alpha_{t-1}(c)))(s) + (S_t / C) entry_c(s)]
+
+and end_switch=None is the state-independent hazard above (S_t = rho).
 Numerics: log space throughout (logspace.py's exact per-output shifts), normalised every
 frame, so nothing underflows whatever the gap between models: exact for any dynamic range,
 no bound to carry.
@@ -86,7 +97,7 @@ class ContinuousScorer:
     """
 
     def __init__(self, models, switch=0.01, entry='start', offsets=None, scale=1.0,
-                 track_entry=False):
+                 track_entry=False, end_switch=None, end_weights=None):
         models = list(models)
         if not models:
             raise ValueError('models is empty: a continuous scorer needs at least one model')
@@ -113,7 +124,34 @@ class ContinuousScorer:
         self._log_prior = -float(np.log(self.n_models))
         self._stay, self._switch_each = 1.0 - self.switch, self.switch / self.n_models
         self.track_entry = bool(track_entry)
+        self.end_switch = None if end_switch is None else float(end_switch)
+        self._hazards = None
+        if self.end_switch is not None:
+            if not 0.0 < self.end_switch < 1.0:
+                raise ValueError(f'end_switch (per-frame switch probability at an end state) '
+                                 f'must lie in (0, 1), got {end_switch!r}')
+            self._hazards = self._log_hazards(models, end_weights)
         self.reset()
+
+    def _log_hazards(self, models, end_weights):
+        """Per group (log rho_c(s), log(1 - rho_c(s))), both (G, K)."""
+        given = [None] * self.n_models if end_weights is None else list(end_weights)
+        if len(given) != self.n_models:
+            raise ValueError(f'end_weights must hold one entry per model ({self.n_models})')
+        out = []
+        for idx, g in self._groups:
+            K = int(np.prod(g.sizes))
+            rows = []
+            for i in idx:
+                e = np.ones(K) if given[i] is None else np.asarray(given[i], dtype=float)
+                if e.shape != (K,) or not np.all(np.isfinite(e)) or np.any(e < 0) or \
+                        not e.max() > 0:
+                    raise ValueError(f'end weights of model {i} must be {K} non-negative '
+                                     f'numbers, not all 0')
+                rows.append(self.switch + (self.end_switch - self.switch) * e / e.max())
+            rho = np.array(rows)
+            out.append((np.log(rho), np.log1p(-rho)))
+        return out
 
     def reset(self):
         """Forget the stream: the next frame starts from (1 / C) entry_c."""
@@ -135,6 +173,10 @@ class ContinuousScorer:
         joint, log_m = [], []
         log_t = np.log(self.frames + 1.0)
         with np.errstate(divide='ignore', invalid='ignore'):
+            if self._hazards is not None and self._alpha is not None:
+                log_mass = _logsumexp(np.concatenate([(a + h[0]).ravel() for a, h
+                                                      in zip(self._alpha, self._hazards)]))
+                log_switch = float(log_mass) - np.log(self.n_models)
             for k, (idx, g) in enumerate(self._groups):
                 rows = log_bs[idx] if stacked else np.array([log_bs[i] for i in idx])
                 log_b = self.scale * rows + self._scaled_offsets[k]
@@ -143,11 +185,17 @@ class ContinuousScorer:
                     if self.track_entry:
                         log_m.append(np.zeros_like(pred))     # every run starts at frame 1
                 else:   # stay in c and move through A_c, or switch: rho / C, entered by entry_c
-                    switch = self._log_switch + g.log_entry
-                    la = self._alpha[k][:, None]
+                    if self._hazards is None:
+                        switch = self._log_switch + g.log_entry
+                        la = self._alpha[k][:, None]
+                        log_stay = self._log_stay
+                    else:   # a state's own hazard: stay (1 - rho_c(s)), switch S_t / C
+                        switch = log_switch + g.log_entry
+                        la = (self._alpha[k] + self._hazards[k][1])[:, None]
+                        log_stay = 0.0
                     if self.track_entry:     # alpha and alpha * m in one batched step
                         la = np.concatenate([la, la + self._log_m[k][:, None]], axis=1)
-                    stepped = self._log_stay + g.log_step(la)
+                    stepped = log_stay + g.log_step(la)
                     pred = np.logaddexp(stepped[:, 0], switch)
                     if self.track_entry:
                         lm = np.logaddexp(stepped[:, 1], switch + log_t) - pred
@@ -156,7 +204,13 @@ class ContinuousScorer:
                 log_class[idx] = _logsumexp(la)     # finite: every entry_c has support
                 joint.append(la)
             # P(c_t = c | y_1..t-1): A_c's rows and entry_c sum to 1, so no sum over states.
-            log_prior_class = np.log(self._stay * self.posterior + self._switch_each)
+            if self._hazards is None or self._alpha is None:
+                log_prior_class = np.log(self._stay * self.posterior + self._switch_each)
+            else:
+                stays = np.empty(self.n_models)
+                for k, (idx, _) in enumerate(self._groups):
+                    stays[idx] = _logsumexp(self._alpha[k] + self._hazards[k][1])
+                log_prior_class = np.logaddexp(stays, log_switch)
         norm = float(_logsumexp(log_class))
         self._alpha = [la - norm for la in joint]
         self._log_m = log_m or None

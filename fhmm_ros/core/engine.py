@@ -24,8 +24,10 @@ frames); results come that much later. 'switching': continuous mode's switching 
 beside the segment scorer, and a change of its label cuts the segment where the filter
 estimates the new run began (at most BACKDATE_S back, so the segment scorer runs BACKDATE_S
 behind); each segment is then scored whole from the models' start states, as with any
-segment. Its switch, scale and entry: the library's 'segment_switching' record, else its
-continuous ones.
+segment. Its switch, scale, entry and end_switch: the library's 'segment_switching' record,
+else its continuous ones. end_switch (None: off) is the switch hazard at a model's end states, the
+states its training takes ended in (provenance 'end_states', core/durations.py), switch the
+hazard elsewhere (core/continuous.py): a motion is not cut before its model has played it.
 
 Window scales: the window (and the 'labels' boundary window) may be scored over several
 lengths at once, window_scales x window_s (e.g. 1 and 2): a model's score is the mean over
@@ -38,7 +40,7 @@ stream: current() is argmax P(label | everything so far), and push() returns a s
 time that label changes, cut where the filter estimates the new label's run began
 (E[start of the run | label, stream so far], at most BACKDATE_S back): no delay. Its free
 parameters (switch hazard, emission scale, entry distribution) come from the library's
-calibration record, chosen on LOPO inner folds (fhmm_ros.experiments.lopo).
+calibration record, chosen on LOPO inner folds (fhmm_ros.experiments.lopo), and so is end_switch.
 
 Everything here is O(1) per sample: the models' filters are incremental, the resampler
 keeps one previous sample and the delay lines are bounded.
@@ -49,6 +51,7 @@ import math
 
 from fhmm_ros.core.bank import BankScorer, MultiWindowScorer
 from fhmm_ros.core.continuous import ContinuousScorer
+from fhmm_ros.core.durations import stored_end_weights
 from fhmm_ros.core.features import FeatureMap
 import numpy as np
 
@@ -57,8 +60,9 @@ MODES = ('window', 'segment', 'continuous')
 BOUNDARIES = ('gap', 'labels', 'switching')
 RECORD = 'recognition'   # the library index record holding the calibration
 # Continuous mode without a calibration record: a switch every ~30 s of 30 Hz frames, an
-# emission scale of 0.03 (30 correlated frames weigh like one) and entry at the start states.
-CONTINUOUS_DEFAULTS = {'switch': 1e-3, 'scale': 0.03, 'entry': 'start'}
+# emission scale of 0.03 (30 correlated frames weigh like one), entry at the start states and
+# the same hazard in every state (no end_switch).
+CONTINUOUS_DEFAULTS = {'switch': 1e-3, 'scale': 0.03, 'entry': 'start', 'end_switch': None}
 BACKDATE_S = 2.0   # continuous mode: how far back a label change may cut its segment
 
 
@@ -120,7 +124,7 @@ def library_window_scales(library):
 
 def continuous_settings(library, key='continuous'):
     """
-    Return a switching filter's {'switch', 'scale', 'entry'}: the record's, else defaults.
+    Return a switching filter's {'switch', 'scale', 'entry', 'end_switch'}, else defaults.
 
     key 'continuous': continuous mode's; 'segment_switching': segment mode's switching
     boundaries', else continuous mode's.
@@ -158,13 +162,14 @@ class StreamRecognizer:
     log-density per frame, (1 / scale) log E[b(y_t)^scale | label_t = model, the past], and
     scores those plus the offsets; winner is the argmax of the posterior. A closed segment
     holds the same means over its frames, its mean posterior, and as winner the label it was
-    cut for. switch, scale, entry: None takes the library's (continuous_settings).
+    cut for. switch, scale, entry, end_switch: None takes the library's (continuous_settings);
+    a record without end_switch has none (the same hazard in every state).
     """
 
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
                  min_duration_s=0.5, threshold=None, offsets=None, boundaries='gap',
                  hold_s=0.3, lag_s=None, switch=None, scale=None, entry=None,
-                 window_scales=None):
+                 window_scales=None, end_switch=None):
         if mode not in MODES:
             raise ValueError(f'mode must be one of {MODES}, got {mode!r}')
         if boundaries not in BOUNDARIES:
@@ -204,7 +209,8 @@ class StreamRecognizer:
             self._bank = BankScorer(models, n_filters=n_filters, emission=emission)
         self._labeller = self._switcher = None
         self._continuous = None
-        given = {'switch': switch, 'scale': scale, 'entry': entry}
+        given = {'switch': switch, 'scale': scale, 'entry': entry,
+                 'end_switch': end_switch}
         if mode == 'continuous' or self.boundaries == 'switching':
             key = 'continuous' if mode == 'continuous' else 'segment_switching'
             self.continuous = {k: (v if given[k] is None else given[k])
@@ -212,9 +218,13 @@ class StreamRecognizer:
             self.scale = float(self.continuous['scale'])
             if not self.scale > 0:
                 raise ValueError(f'scale must be positive, got {self.scale!r}')
+            end_switch = self.continuous['end_switch']
+            ends = [stored_end_weights(m.model, getattr(m, 'provenance', None))
+                    for m in library] if end_switch is not None else None
             switching = ContinuousScorer(models, self.continuous['switch'],
                                          self.continuous['entry'], self.offsets, self.scale,
-                                         track_entry=True)
+                                         track_entry=True, end_switch=end_switch,
+                                         end_weights=ends)
         if mode == 'continuous':
             self._continuous = switching
             self.window = window
