@@ -90,6 +90,20 @@ def test_a_cached_fold_library_is_scored_by_the_settings_emission(tmp_path):
     assert lopo.take_scores(lib, takes)[0, 0] == pytest.approx(Emission(5.0).score(model, X) / 40)
 
 
+def test_the_switching_grid_skips_exits_that_would_hold_an_end_tighter_than_a_middle():
+    grid = {'switch': (1e-2, 1e-4), 'scale': (0.1,), 'entry': ('start',),
+            'end_switch': (None, 1e-2, 1e-3)}
+    points = list(lopo.grid_points(grid))
+    assert [(p['switch'], p['end_switch']) for p in points] == [
+        (1e-2, None), (1e-4, None), (1e-4, 1e-2), (1e-4, 1e-3)]
+    assert all(p['scale'] == 0.1 and p['entry'] == 'start' for p in points)
+    old = {k: v for k, v in grid.items() if k != 'end_switch'}       # a grid without exits
+    assert [p['end_switch'] for p in lopo.grid_points(old)] == [None, None]
+    full = list(lopo.grid_points())
+    assert len(full) == len({tuple(p.items()) for p in full})
+    assert all(p['end_switch'] is None or p['end_switch'] > p['switch'] for p in full)
+
+
 def test_logistic_offsets_undo_a_per_model_bias():
     rng = np.random.default_rng(0)
     truth = rng.integers(0, 3, 300)
@@ -258,6 +272,21 @@ def test_continuous_mode_cuts_an_unseen_performers_stream_where_takes_change(fol
 
 
 @pytest.mark.slow
+def test_the_switching_grid_picks_the_same_on_two_processes_as_on_one(fold):
+    """The grid's streams may run in worker processes: the choice and its scores are equal."""
+    lib, test = fold['lib'], fold['test']
+    folds = [{'lib': lib, 'takes': test[::3]}]
+    grid = {'switch': (1e-3, 1e-5), 'scale': (0.03,), 'entry': ('start',),
+            'end_switch': (None, 1e-3)}
+    zero = np.zeros(len(lib))
+    one = lopo.choose_continuous(folds, zero, 1.0, grid=grid)
+    two = lopo.choose_continuous(folds, zero, 1.0, grid=grid, jobs=2)
+    assert one[0] == two[0] and np.array_equal(one[1], two[1])
+    assert lopo.choose_switching(folds, zero, 1.0, grid=grid) == lopo.choose_switching(
+        folds, zero, 1.0, grid=grid, jobs=2)
+
+
+@pytest.mark.slow
 def test_the_calibration_record_reaches_the_engine(fold, tmp_path):
     lib = fold['lib']
     folder = tmp_path / 'lib'
@@ -317,7 +346,13 @@ def test_leave_class_out_counts_labels_given_to_motions_outside_the_library():
 
 
 @pytest.mark.slow
-def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold, tmp_path):
+def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
+        fold, tmp_path, monkeypatch):
+    # three grid points (one with an end-state hazard): the full grid is the protocol's, and
+    # grid_points has its own test; here the protocol runs 13 calibrations
+    monkeypatch.setattr(lopo, 'CONTINUOUS_GRID', {
+        'switch': (1e-3, 1e-5), 'scale': (0.03,), 'entry': ('start',),
+        'end_switch': (None, 1e-3)})
     keep = ('hopBothLegs1hops', 'squat1Reps', 'throwBasketball')
     takes = [t for t in fold['takes'] if t[0] in keep]
     tiny = [lopo.Settings(kind='hmm', chains=1, states=5, iterations=5, min_covar=m)
@@ -351,11 +386,11 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold,
     assert engine.threshold == record['threshold']['window'] > -math.inf
     cont = StreamRecognizer(back, mode='continuous', window_s=1.0)   # chosen on held-out folds
     assert cont.continuous == record['continuous'] and set(record['continuous']) == {
-        'switch', 'scale', 'entry'}
+        'switch', 'scale', 'entry', 'end_switch'}
     assert cont.threshold == record['threshold']['continuous'] > -math.inf
     cut = StreamRecognizer(back, mode='segment', boundaries='switching')
     assert cut.continuous == record['segment_switching'] and set(
-        record['segment_switching']) == {'switch', 'scale', 'entry'}
+        record['segment_switching']) == {'switch', 'scale', 'entry', 'end_switch'}
     for p, f in report['folds'].items():
         r = f['results'][f['nested_choice']]
         seg = r['segment_switching']
@@ -364,6 +399,8 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(fold,
         assert 0 <= r['continuous']['right'] <= r['continuous']['results']
         assert r['continuous']['results'] == r['window']['results']   # the same schedule
         assert r['continuous_parameters']['switch'] in lopo.CONTINUOUS_GRID['switch']
+        assert r['continuous_parameters']['end_switch'] in lopo.CONTINUOUS_GRID['end_switch']
+        assert r['segment_switching_parameters'] in list(lopo.grid_points())
     assert 'continuous' in text and 'segment (switching)' in text
     with pytest.raises(ValueError, match='not the calibrated'):   # other settings
         lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)

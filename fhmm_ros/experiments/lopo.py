@@ -13,8 +13,9 @@ model's filter: its results scored as window mode's, its label-change cuts as se
 Settings are chosen without the test takes (nested): for an outer fold, each candidate is
 scored by the inner LOPO on the training performers only (train on one, test on the other),
 and the per-model offsets and unknown thresholds are calibrated on those inner held-out
-scores as well, and so are the continuous mode's switch hazard, emission scale and entry
-(CONTINUOUS_GRID, best inner share of results right). The default library's calibration
+scores as well, and so are the continuous mode's switch hazard, emission scale, entry and
+end-state hazard end_switch (CONTINUOUS_GRID, best inner share of results right; segment mode's
+switching boundaries by the inner segment figures). The default library's calibration
 comes from the outer folds' held-out scores (its performers are all of them).
 
 Training goes through train_models() only, so it can be re-pointed to another training
@@ -47,11 +48,12 @@ UNKNOWN_QUANTILE = 0.02   # the share of held-out library results the threshold 
 LAG_SHARES = (0.25, 0.5, 0.75)   # segment cuts: lag_s candidates, as shares of window_s
 QUANTILES = (0.02, 0.05, 0.1, 0.25)   # the trade-off reported: false unknown vs false label
 LIVE_MODES = ('window', 'continuous')   # modes publishing a result every publish period
-# Continuous mode's free parameters, chosen on the inner folds: per-frame switch hazard,
-# emission scale (the weight of one 30 Hz frame's log-density; frames are far from
-# independent) and where a model is entered.
-CONTINUOUS_GRID = {'switch': (1e-2, 1e-3, 1e-4), 'scale': (0.1, 0.03, 0.01),
-                   'entry': ('start', 'uniform')}
+# Continuous mode's (and segment mode's switching boundaries') free parameters, chosen on
+# the inner folds: per-frame switch hazard, emission scale (the weight of one 30 Hz frame's
+# log-density; frames are far from independent), where a model is entered, and the hazard
+# at a model's end states (None: the same everywhere; core/continuous.py).
+CONTINUOUS_GRID = {'switch': (1e-2, 1e-3, 1e-4, 1e-5), 'scale': (0.1, 0.03, 0.01),
+                   'entry': ('start', 'uniform'), 'end_switch': (None, 1e-2, 1e-3)}
 
 
 def window_spec(window):
@@ -448,7 +450,7 @@ def heldout(takes, settings, cache, jobs=1, window_s=2.0, seed=0):
     return folds
 
 
-def calibrate(folds, normaliser, window_s=2.0, seed=0):
+def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1):
     """
     Offsets and thresholds from held-out folds (every fold's scores pooled).
 
@@ -477,10 +479,10 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0):
                                               lag_s=share * base)) for f in folds]
         lags[share * base] = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
                                             for g in figures]))
-    continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed)
+    continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed, jobs=jobs)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'continuous': continuous,
-            'segment_switching': choose_switching(folds, offsets, window_s, seed),
+            'segment_switching': choose_switching(folds, offsets, window_s, seed, jobs=jobs),
             'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best),
                           'continuous': _threshold(continuous_best)},
             'by_quantile': {q: {'segment': _threshold(seg_best, q),
@@ -490,51 +492,83 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0):
             'crossfit_accuracy': float(np.mean(cross)) if cross else math.nan}
 
 
-def choose_continuous(folds, offsets, window_s=2.0, seed=0, grid=None):
+def grid_points(grid=None):
+    """
+    Yield a switching filter's parameter dicts over a grid (CONTINUOUS_GRID), in its order.
+
+    An end_switch at or below the switch hazard is skipped: it would make a motion's end
+    harder to leave than its middle. A grid without 'end_switch': the state-independent one.
+    """
+    grid = CONTINUOUS_GRID if grid is None else grid
+    for switch in grid['switch']:
+        for scale in grid['scale']:
+            for entry in grid['entry']:
+                for end in grid.get('end_switch', (None,)):
+                    if end is None or end > switch:
+                        yield {'switch': switch, 'scale': scale, 'entry': entry,
+                               'end_switch': end}
+
+
+def grid_stream(lib, takes, mode, offsets, window_s, seed, params):
+    """
+    One grid point on one fold (a runner task): the figures a switching filter is chosen by.
+
+    mode 'continuous': (share of results right, best calibrated scores of the counted
+    results); 'switching' (segment mode's boundaries): segment accuracy plus take accuracy.
+    """
+    if mode == 'continuous':
+        stream = run_stream(lib, takes, 'continuous', offsets, -math.inf, window_s, seed,
+                            **params)
+        return (window_figures(stream)['accuracy'],
+                [score for _, _, score in counted_results(stream)])
+    figures = segment_figures(run_stream(lib, takes, 'segment', offsets, -math.inf, window_s,
+                                         seed, boundaries='switching', **params))
+    return figures['segment_accuracy'] + figures['take_accuracy']
+
+
+def _grid(folds, offsets, window_s, seed, grid, mode, jobs):
+    """Return the grid points and {(point, fold): grid_stream(...)}, run on jobs processes."""
+    from fhmm_ros.training.jobs import Runner, Task
+    points = list(grid_points(grid))
+    tasks = [Task((i, j), grid_stream, {'lib': f['lib'], 'takes': f['takes'], 'mode': mode,
+                                        'offsets': offsets, 'window_s': window_s,
+                                        'seed': seed, 'params': params})
+             for i, params in enumerate(points) for j, f in enumerate(folds)]
+    with Runner(jobs, progress=False) as runner:
+        return points, runner.run(tasks, what=f'{mode} grid')
+
+
+def choose_continuous(folds, offsets, window_s=2.0, seed=0, grid=None, jobs=1):
     """
     Pick continuous mode's parameters by the held-out folds' share of results right.
 
-    Returns ({'switch', 'scale', 'entry'}, best calibrated scores of the pick's counted
-    results, pooled over folds: the unknown threshold's calibration data). Ties keep the
-    first candidate of the grid (CONTINUOUS_GRID's order).
+    Returns ({'switch', 'scale', 'entry', 'end_switch'}, best calibrated scores of the pick's
+    counted results, pooled over folds: the unknown threshold's calibration data). Ties keep
+    the first candidate of the grid (grid_points' order); jobs only says where streams run.
     """
-    grid = CONTINUOUS_GRID if grid is None else grid
+    points, values = _grid(folds, offsets, window_s, seed, grid, 'continuous', jobs)
     best, best_accuracy, best_scores = None, -1.0, np.empty(0)
-    for switch in grid['switch']:
-        for scale in grid['scale']:
-            for entry in grid['entry']:
-                params = {'switch': switch, 'scale': scale, 'entry': entry}
-                streams = [run_stream(f['lib'], f['takes'], 'continuous', offsets,
-                                      -math.inf, window_s, seed, **params) for f in folds]
-                accuracy = float(np.mean([window_figures(s)['accuracy'] for s in streams]))
-                if accuracy > best_accuracy:
-                    best, best_accuracy = params, accuracy
-                    best_scores = np.array([score for s in streams
-                                            for _, _, score in counted_results(s)])
+    for i, params in enumerate(points):
+        accuracy = float(np.mean([values[i, j][0] for j in range(len(folds))]))
+        if accuracy > best_accuracy:
+            best, best_accuracy = params, accuracy
+            best_scores = np.array([x for j in range(len(folds)) for x in values[i, j][1]])
     return best, best_scores
 
 
-def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None):
+def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None, jobs=1):
     """
     Pick segment mode's switching-boundary parameters by the held-out folds' segment figures.
 
-    Returns {'switch', 'scale', 'entry'}: the best mean of segment accuracy plus take accuracy
-    (as the label boundaries' lag is chosen); ties keep the first of the grid.
+    Returns {'switch', 'scale', 'entry', 'end_switch'}: the best mean of segment accuracy plus take
+    accuracy (as the label boundaries' lag is chosen); ties keep the first of the grid.
     """
-    grid = CONTINUOUS_GRID if grid is None else grid
+    points, values = _grid(folds, offsets, window_s, seed, grid, 'switching', jobs)
     best, best_value = None, -1.0
-    for switch in grid['switch']:
-        for scale in grid['scale']:
-            for entry in grid['entry']:
-                params = {'switch': switch, 'scale': scale, 'entry': entry}
-                figures = [segment_figures(run_stream(f['lib'], f['takes'], 'segment', offsets,
-                                                      -math.inf, window_s, seed,
-                                                      boundaries='switching', **params))
-                           for f in folds]
-                value = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
-                                       for g in figures]))
-                if value > best_value:
-                    best, best_value = params, value
+    for i, params in enumerate(points):
+        value = float(np.mean([values[i, j] for j in range(len(folds))]))
+        if value > best_value:
+            best, best_value = params, value
     return best
 
 
@@ -668,7 +702,7 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
                 for window_s in windows:
                     key = f'{settings.name} / {norm} / window {window_name(window_s)} s'
                     say(f'fold {p}: {key}: scoring')
-                    calib = calibrate(inner, norm, window_s, seed)
+                    calib = calibrate(inner, norm, window_s, seed, jobs)
                     inner_window = float(np.mean([window_figures(run_stream(
                         f['lib'], f['takes'], 'window', calib['offsets'], -math.inf,
                         window_s, seed))['accuracy'] for f in inner]))
@@ -721,7 +755,7 @@ def merge(reports):
 def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0, seed=0):
     """Return the calibration record of a library trained on every performer (outer folds)."""
     folds = heldout(takes, settings, cache, jobs, window_s, seed)
-    calib = calibrate(folds, normaliser, window_s, seed)
+    calib = calibrate(folds, normaliser, window_s, seed, jobs)
     labels = folds[0]['lib'].labels
     return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
@@ -764,6 +798,13 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
 
 
 # -- summaries --------------------------------------------------------------------------------
+def describe_switching(params):
+    """Return a switching filter's parameters as text (end_switch when it is set)."""
+    text = f'switch {params["switch"]:g}, scale {params["scale"]:g}, entry {params["entry"]}'
+    return text + (f', end switch {params["end_switch"]:g}'
+                   if params.get('end_switch') is not None else '')
+
+
 def summary(results):
     """Pool one setting's outer results over folds into the headline figures."""
     takes = sum(r['takes'] for r in results)
@@ -914,8 +955,12 @@ def markdown(report):
     if all(picks):
         lines.append('')
         lines.append('Continuous parameters (inner folds): ' + '; '.join(
-            f'{p}: switch {c["switch"]:g}, scale {c["scale"]:g}, entry {c["entry"]}'
-            for p, c in zip(report['folds'], picks)))
+            f'{p}: {describe_switching(c)}' for p, c in zip(report['folds'], picks)))
+        picks = [f['results'][f['nested_choice']].get('segment_switching_parameters')
+                 for f in report['folds'].values()]
+        if all(picks):
+            lines.append('Segment mode, switching boundaries (inner folds): ' + '; '.join(
+                f'{p}: {describe_switching(c)}' for p, c in zip(report['folds'], picks)))
         v = s['nested']
         lines.append(f'Continuous unknown (nested): false unknown '
                      f"{pct(v['continuous_false_unknown'])} of library results, false label "
