@@ -30,7 +30,7 @@ def test_default_library_carries_the_calibration_and_how_it_was_chosen():
     record = lib.records[RECORD]
     assert record['window_s'] == s['recognition']['window_s']
     assert record['window_scales'] == s['recognition'].get('window_scales', [1.0])
-    assert set(record['segment_switching']) == {'switch', 'scale', 'entry'}
+    assert set(record['segment_switching']) == {'switch', 'scale', 'entry', 'end_switch'}
     assert record['normaliser'] == s['recognition']['normaliser']
     assert set(record['offsets']) == set(lib.labels)
     assert set(record['threshold']) == {'window', 'segment', 'continuous'}

@@ -43,18 +43,18 @@ recognition:
       true_boundaries: 164
       boundary_error_median_s: 0.1667
       boundary_within_0.5s: 0.8787
-      continuous_false_unknown: 0.0138
-      continuous_false_label: 0.9354
-      continuous_accuracy: 0.844
-      continuous_accuracy_thresholded: 0.8328
-      continuous_segment_accuracy: 0.8698
-      continuous_segments: 192
-      continuous_segment_take_accuracy: 0.9574
-      continuous_boundary_error_median_s: 0.0667
-      switching_segment_accuracy: 0.9333
-      switching_segments: 180
-      switching_segment_take_accuracy: 0.984
-      switching_boundary_error_median_s: 0.0667
+      continuous_false_unknown: 0.0127
+      continuous_false_label: 0.9338
+      continuous_accuracy: 0.8445
+      continuous_accuracy_thresholded: 0.8338
+      continuous_segment_accuracy: 0.8763
+      continuous_segments: 186
+      continuous_segment_take_accuracy: 0.9468
+      continuous_boundary_error_median_s: 0.0333
+      switching_segment_accuracy: 0.9382
+      switching_segments: 178
+      switching_segment_take_accuracy: 0.9787
+      switching_boundary_error_median_s: 0.0333
       false_unknown_takes: 0.0106
       false_label_takes: 0.9309
       false_label_window: 0.9595
@@ -74,14 +74,14 @@ recognition:
       true_boundaries: 164
       boundary_error_median_s: 0.1667
       boundary_within_0.5s: 0.8525
-      continuous_false_unknown: 0.0138
-      continuous_false_label: 0.9354
-      continuous_accuracy: 0.844
-      continuous_accuracy_thresholded: 0.8328
-      continuous_segment_accuracy: 0.8698
-      continuous_segments: 192
-      continuous_segment_take_accuracy: 0.9574
-      continuous_boundary_error_median_s: 0.0667
+      continuous_false_unknown: 0.0127
+      continuous_false_label: 0.9338
+      continuous_accuracy: 0.8445
+      continuous_accuracy_thresholded: 0.8338
+      continuous_segment_accuracy: 0.8763
+      continuous_segments: 186
+      continuous_segment_take_accuracy: 0.9468
+      continuous_boundary_error_median_s: 0.0333
       false_unknown_takes: 0.0106
       false_label_takes: 0.9309
       false_label_window: 0.9595
@@ -98,26 +98,47 @@ recognition:
       --jobs 1, merged with the same at --windows 1+2 after segment mode''s switching boundaries were added
       (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates at window
       1, session 5)'
-    # segment mode with boundaries: switching (its parameters chosen on each fold's inner folds;
-    # the window scales do not change it): run at --windows 1+2
+    # segment mode with boundaries: switching and continuous mode: their parameters chosen on
+    # each fold's inner folds over lopo.CONTINUOUS_GRID, which since session 7 holds an
+    # end-state hazard (end_switch) and switch 1e-5; run at --windows 1+2 (the continuous_*
+    # and switching_* figures above come from that run)
     segment_switching:
-      switching_segment_accuracy: 0.9333
-      switching_segments: 180
-      switching_segment_take_accuracy: 0.984
-      switching_boundary_error_median_s: 0.0667
+      switching_segment_accuracy: 0.9382
+      switching_segments: 178
+      switching_segment_take_accuracy: 0.9787
+      switching_boundary_error_median_s: 0.0333
       parameters_by_fold:
         bd:
           switch: 0.0001
           scale: 0.1
           entry: start
+          end_switch: null
         bk:
           switch: 0.001
           scale: 0.03
           entry: start
+          end_switch: null
         dg:
-          switch: 0.0001
+          switch: 1.0e-05
           scale: 0.03
           entry: start
+          end_switch: null
+      continuous_by_fold:
+        bd:
+          switch: 1.0e-05
+          scale: 0.03
+          entry: start
+          end_switch: 0.001
+        bk:
+          switch: 1.0e-05
+          scale: 0.1
+          entry: uniform
+          end_switch: null
+        dg:
+          switch: 1.0e-05
+          scale: 0.03
+          entry: start
+          end_switch: null
     # nested over both stages: each fold picks by its inner folds among the 17 settings at
     # window 1 s and the window candidates of HMM-20 and HMM-15 + velocity 4x0.2 + t10
     nested_both_stages:

@@ -11,10 +11,10 @@ recognition:
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -21.725226293590325, window: -28.890209586862273, continuous: -38.10658713317471}
+  threshold: {segment: -21.72522629359031, window: -28.890209586862266, continuous: -38.59358646409393}
   lag_s: 0.5
-  continuous: {switch: 0.01, scale: 0.03, entry: start}
-  segment_switching: {switch: 0.001, scale: 0.03, entry: start}
+  continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
+  segment_switching: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.001}
   normaliser: none
   window_s: 1.0
   window_scales: [1.0, 2.0]
@@ -29,19 +29,19 @@ recognition:
     figures: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
       window_accuracy: 0.8527, window_accuracy_thresholded: 0.842, window_false_unknown: 0.0133, segment_accuracy: 0.8116,
       segment_take_accuracy: 0.9468, segment_time_accuracy: 0.7939, segments: 207, true_boundaries: 164,
-      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8787, continuous_false_unknown: 0.0138,
-      continuous_false_label: 0.9354, continuous_accuracy: 0.844, continuous_accuracy_thresholded: 0.8328,
-      continuous_segment_accuracy: 0.8698, continuous_segments: 192, continuous_segment_take_accuracy: 0.9574,
-      continuous_boundary_error_median_s: 0.0667, switching_segment_accuracy: 0.9333, switching_segments: 180,
-      switching_segment_take_accuracy: 0.984, switching_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0106,
+      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8787, continuous_false_unknown: 0.0127,
+      continuous_false_label: 0.9338, continuous_accuracy: 0.8445, continuous_accuracy_thresholded: 0.8338,
+      continuous_segment_accuracy: 0.8763, continuous_segments: 186, continuous_segment_take_accuracy: 0.9468,
+      continuous_boundary_error_median_s: 0.0333, switching_segment_accuracy: 0.9382, switching_segments: 178,
+      switching_segment_take_accuracy: 0.9787, switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0106,
       false_label_takes: 0.9309, false_label_window: 0.9595}
     nested: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
       window_accuracy: 0.8542, window_accuracy_thresholded: 0.8456, window_false_unknown: 0.0117, segment_accuracy: 0.8146,
       segment_take_accuracy: 0.9415, segment_time_accuracy: 0.794, segments: 205, true_boundaries: 164,
-      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8525, continuous_false_unknown: 0.0138,
-      continuous_false_label: 0.9354, continuous_accuracy: 0.844, continuous_accuracy_thresholded: 0.8328,
-      continuous_segment_accuracy: 0.8698, continuous_segments: 192, continuous_segment_take_accuracy: 0.9574,
-      continuous_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
+      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8525, continuous_false_unknown: 0.0127,
+      continuous_false_label: 0.9338, continuous_accuracy: 0.8445, continuous_accuracy_thresholded: 0.8338,
+      continuous_segment_accuracy: 0.8763, continuous_segments: 186, continuous_segment_take_accuracy: 0.9468,
+      continuous_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
       false_label_window: 0.9595}
     candidates: ['HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10']
     windows: [1.0, 1+2, 1+1.5+3, 1+4, 1+2+4]
@@ -51,14 +51,18 @@ recognition:
       added (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
       at window 1, session 5)'
     segment_switching:
-      switching_segment_accuracy: 0.9333
-      switching_segments: 180
-      switching_segment_take_accuracy: 0.984
-      switching_boundary_error_median_s: 0.0667
+      switching_segment_accuracy: 0.9382
+      switching_segments: 178
+      switching_segment_take_accuracy: 0.9787
+      switching_boundary_error_median_s: 0.0333
       parameters_by_fold:
-        bd: {switch: 0.0001, scale: 0.1, entry: start}
-        bk: {switch: 0.001, scale: 0.03, entry: start}
-        dg: {switch: 0.0001, scale: 0.03, entry: start}
+        bd: {switch: 0.0001, scale: 0.1, entry: start, end_switch: null}
+        bk: {switch: 0.001, scale: 0.03, entry: start, end_switch: null}
+        dg: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: null}
+      continuous_by_fold:
+        bd: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.001}
+        bk: {switch: 1.0e-05, scale: 0.1, entry: uniform, end_switch: null}
+        dg: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: null}
     nested_both_stages: {take_accuracy: 0.984, take_right: 185, worst_class: sneak2StepsLStart, window_accuracy: 0.8445,
       segment_accuracy: 0.8141, segment_take_accuracy: 0.9202, continuous_accuracy: 0.841, continuous_segment_accuracy: 0.8541}
     stage_1:
@@ -77,7 +81,7 @@ recognition:
 models:
 - label: depositFloorR
   file: depositFloorR.npz
-  sha256: 37fb8734f4810b5124dcf8062a548b8dadd9d19d567fb5a23e89abc4353abffa
+  sha256: 5a7e0effd13d5866a5b3a57c186fed53ad92dcc1962d405921c2244f713b9b41
   type: hmm
   chains: 1
   states: 20
@@ -118,7 +122,7 @@ models:
     - [19, 0.166872]
 - label: elbowToKnee1RepsLelbowStart
   file: elbowToKnee1RepsLelbowStart.npz
-  sha256: d2c48abd9c95bc374f9242b7136195b951d28cb29710f96c899676f3e4da60a4
+  sha256: 82b1d0f96c66a57255c5d4e7e35843e3ebdef1114509612965125b0c98896687
   type: hmm
   chains: 1
   states: 20
@@ -149,7 +153,7 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 11178.883734082148
+    final_log_likelihood: 11178.883734082146
     final_log_likelihood_per_frame: 16.5123836544788
     durations: {mean_frames: 37.611111111111114, std_frames: 7.910182529772684, min_frames: 25.0, max_frames: 49.0,
       mean_s: 1.2537037037037038, std_s: 0.2636727509924228, min_s: 0.8333333333333334, max_s: 1.6333333333333333,
@@ -160,7 +164,7 @@ models:
     - [14, 0.055701]
 - label: grabHighR
   file: grabHighR.npz
-  sha256: 71f722b398bc62d3e32276e399aca6692f9eda4fb88fad0089c36df48944eb79
+  sha256: 398c4c4fe3a8fb7ed291529c25aca4683484516941baeeea6ff4837d4c14081f
   type: hmm
   chains: 1
   states: 20
@@ -187,8 +191,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 21737.93993378194
-    final_log_likelihood_per_frame: 22.24968263437251
+    final_log_likelihood: 21737.939933781945
+    final_log_likelihood_per_frame: 22.249682634372512
     durations: {mean_frames: 61.0625, std_frames: 9.343906771260082, min_frames: 43.0, max_frames: 85.0,
       mean_s: 2.035416666666667, std_s: 0.31146355904200274, min_s: 1.4333333333333333, max_s: 2.8333333333333335,
       n_takes: 16}
@@ -204,7 +208,7 @@ models:
     - [19, 0.125214]
 - label: hopBothLegs1hops
   file: hopBothLegs1hops.npz
-  sha256: a91a4b5cf89a4e6bf93dc3f7178b4c3733272153dbf992bebbfb3a8397ad9b82
+  sha256: 14b4b206779f682cd4814269125b35b0ff6ddcd04b439a248bccc3b4efe22004
   type: hmm
   chains: 1
   states: 20
@@ -237,8 +241,8 @@ models:
     skipped_short_takes: [HDM_bd_hopBothLegs1hops_005_120.amc, HDM_bk_hopBothLegs1hops_020_120.amc, HDM_dg_hopBothLegs1hops_026_120.amc,
       HDM_dg_hopBothLegs1hops_029_120.amc]
     min_covar: 0.03
-    final_log_likelihood: 5434.35574577725
-    final_log_likelihood_per_frame: 8.221415651705371
+    final_log_likelihood: 5434.355745777252
+    final_log_likelihood_per_frame: 8.221415651705374
     durations: {mean_frames: 25.423076923076923, std_frames: 4.970474957363244, min_frames: 20.0, max_frames: 38.0,
       mean_s: 0.8474358974358974, std_s: 0.1656824985787748, min_s: 0.6666666666666666, max_s: 1.2666666666666666,
       n_takes: 26}
@@ -252,7 +256,7 @@ models:
     - [19, 0.038462]
 - label: jogLeftCircle4StepsRstart
   file: jogLeftCircle4StepsRstart.npz
-  sha256: 2da7785de35086c81484e62fdf853927c238f7837f08e7374006ed90419fba5c
+  sha256: 3a73661d2082fc5aa5bc868b4ea625e2373adde20ee921a09c12b325aa94031a
   type: hmm
   chains: 1
   states: 20
@@ -278,8 +282,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 10828.0999394631
-    final_log_likelihood_per_frame: 17.32495990314096
+    final_log_likelihood: 10828.099939463104
+    final_log_likelihood_per_frame: 17.324959903140964
     durations: {mean_frames: 62.5, std_frames: 7.736278174936576, min_frames: 50.0, max_frames: 76.0,
       mean_s: 2.0833333333333335, std_s: 0.25787593916455254, min_s: 1.6666666666666667, max_s: 2.533333333333333,
       n_takes: 10}
@@ -287,7 +291,7 @@ models:
     - [19, 1.0]
 - label: kickLFront1Reps
   file: kickLFront1Reps.npz
-  sha256: 49a04baf7d96fb9f82f9f0e0393306f6a84c6f946455477eb0dda4c741c088ef
+  sha256: 1ef0e7a7ed2d84d035ef405552fa3e717e9aceeef362d1f3cb285f0b6c1f59e1
   type: hmm
   chains: 1
   states: 20
@@ -315,8 +319,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 7230.483580372229
-    final_log_likelihood_per_frame: 7.355527548700131
+    final_log_likelihood: 7230.483580372227
+    final_log_likelihood_per_frame: 7.355527548700129
     durations: {mean_frames: 54.611111111111114, std_frames: 12.702313388989376, min_frames: 33.0, max_frames: 90.0,
       mean_s: 1.8203703703703704, std_s: 0.42341044629964586, min_s: 1.1, max_s: 3.0, n_takes: 18}
     end_states:
@@ -329,7 +333,7 @@ models:
     - [19, 0.111111]
 - label: lieDownFloor
   file: lieDownFloor.npz
-  sha256: f39e906e3fc50bf60b4dcd6f49c132ab3e6342aded69b8dd79fd9a518d87be91
+  sha256: 287a170e7be67e61c35cef6f8141f3a3cc44397cc82a3ebca9c51670bb916ff2
   type: hmm
   chains: 1
   states: 20
@@ -356,8 +360,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 35170.53928241859
-    final_log_likelihood_per_frame: 14.244851876232723
+    final_log_likelihood: 35170.5392824186
+    final_log_likelihood_per_frame: 14.244851876232724
     durations: {mean_frames: 176.35714285714286, std_frames: 36.22668145137768, min_frames: 116.0, max_frames: 226.0,
       mean_s: 5.878571428571429, std_s: 1.207556048379256, min_s: 3.8666666666666667, max_s: 7.533333333333333,
       n_takes: 14}
@@ -368,7 +372,7 @@ models:
     - [19, 0.357143]
 - label: rotateArmsBothBackward1Reps
   file: rotateArmsBothBackward1Reps.npz
-  sha256: 47731617b96790d1db6c899ff253bc5779ef2ed90bf8a3117da632c555865d88
+  sha256: 686766c53637a6a0d64f4bb4fbce122f8063b09c1f663a52422aabf6ffaacdc8
   type: hmm
   chains: 1
   states: 20
@@ -395,8 +399,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 5050.665979865445
-    final_log_likelihood_per_frame: 19.13131052979335
+    final_log_likelihood: 5050.665979865443
+    final_log_likelihood_per_frame: 19.131310529793343
     durations: {mean_frames: 26.4, std_frames: 4.882622246293481, min_frames: 22.0, max_frames: 36.0,
       mean_s: 0.88, std_s: 0.16275407487644938, min_s: 0.7333333333333333, max_s: 1.2, n_takes: 10}
     end_states:
@@ -406,7 +410,7 @@ models:
     - [14, 0.300275]
 - label: sneak2StepsLStart
   file: sneak2StepsLStart.npz
-  sha256: a7305ba4f3c86a56d04104f28a30c1f25d46360c6a5dbee95c14cb7dcb7922a6
+  sha256: 6ba39a8155ffd7b9e17d5652480799820a336bf5e53207d18a0d3eb5342cbc20
   type: hmm
   chains: 1
   states: 20
@@ -431,8 +435,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 14314.535707524115
-    final_log_likelihood_per_frame: 25.02541207609111
+    final_log_likelihood: 14314.535707524114
+    final_log_likelihood_per_frame: 25.025412076091108
     durations: {mean_frames: 63.55555555555556, std_frames: 7.7618885318102135, min_frames: 54.0, max_frames: 77.0,
       mean_s: 2.1185185185185187, std_s: 0.25872961772700714, min_s: 1.8, max_s: 2.566666666666667, n_takes: 9}
     end_states:
@@ -443,7 +447,7 @@ models:
     - [19, 0.222222]
 - label: squat1Reps
   file: squat1Reps.npz
-  sha256: eae3e609514815c9722ceb68b7e2ac7efed43878d87d593e41155c71b61906ff
+  sha256: 907b9ba7829299ae5a33f930205806eab5538d912d7ed3494203397e0ce31866
   type: hmm
   chains: 1
   states: 20
@@ -475,8 +479,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 29422.601846185207
-    final_log_likelihood_per_frame: 18.970085007211612
+    final_log_likelihood: 29422.601846185204
+    final_log_likelihood_per_frame: 18.97008500721161
     durations: {mean_frames: 43.083333333333336, std_frames: 4.757304325397361, min_frames: 34.0, max_frames: 54.0,
       mean_s: 1.4361111111111111, std_s: 0.1585768108465787, min_s: 1.1333333333333333, max_s: 1.8, n_takes: 36}
     end_states:
@@ -485,7 +489,7 @@ models:
     - [19, 0.333333]
 - label: throwBasketball
   file: throwBasketball.npz
-  sha256: 9cac45ed8d86303a97490d2777e90af2e428a0e3afc987c23a999192b4113524
+  sha256: de3e35c0a152d6f50547f452b69fe8cf2caf8b42e547b372cdbea7cf013564dc
   type: hmm
   chains: 1
   states: 20
@@ -510,8 +514,8 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 12184.446110086945
-    final_log_likelihood_per_frame: 14.877223577639738
+    final_log_likelihood: 12184.446110086947
+    final_log_likelihood_per_frame: 14.87722357763974
     durations: {mean_frames: 91.0, std_frames: 18.55322673343433, min_frames: 71.0, max_frames: 121.0,
       mean_s: 3.033333333333333, std_s: 0.6184408911144776, min_s: 2.3666666666666667, max_s: 4.033333333333333,
       n_takes: 9}
