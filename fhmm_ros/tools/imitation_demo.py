@@ -232,7 +232,14 @@ def imitate_take(pipe, bag, truth, speed=1.0, free=False, motion_s=None):
 
 
 def count_drops(pipe):
-    """Return (published, received by the robot recognizer) joint_states, the sim stopped."""
+    """
+    Return joint_states counts, the sim stopped: published while the demo listened, seen by it,
+    received by the robot recognizer, and the sim's own count in its last diagnostics.
+
+    The recognizer may have matched the sim before the demo did, so it can receive more than
+    the demo saw; it must not receive fewer (a drop).
+    """
+    reported = int(pipe.diagnostic('/robot/sim', 'joint_states_published') or 0)
     pipe.stopped.add('sim')
     pipe.procs['sim'].send_signal(signal.SIGINT)
     pipe.procs['sim'].wait(timeout=30)
@@ -244,7 +251,7 @@ def count_drops(pipe):
     # the recognizer reports its count every diagnostics period: wait (bounded) until it has
     # reported every message the demo saw; a shortfall that persists is a drop
     pipe.wait(lambda: int(pipe.diagnostic(*key) or 0) >= seen, 10.0)
-    return published, seen, int(pipe.diagnostic(*key) or 0)
+    return published, seen, int(pipe.diagnostic(*key) or 0), reported
 
 
 def run(hdm05, labels, performer='dg', free=False, speed=1.0, out=sys.stdout):
@@ -330,8 +337,9 @@ def main(argv=None):
           f'{len(rows)}' + (f'; fell {sum(bool(r["fell"]) for r in rows)}/{len(rows)}'
                             if args.free else ''))
     if drops:
-        print(f'joint_states: {drops[0]} published by the sim, {drops[1]} seen by the demo, '
-              f'{drops[2]} received by the robot recognizer')
+        print(f'joint_states: {drops[0]} published by the sim while the demo listened, '
+              f'{drops[1]} seen by the demo, {drops[2]} received by the robot recognizer '
+              f'(the sim reported {drops[3]} published in all, before it was stopped)')
     print('exit codes: ' + ', '.join(f'{k} {v}' for k, v in codes.items()))
     return 0 if all(v == 0 for v in codes.values()) else 1
 
