@@ -234,7 +234,8 @@ def imitate_take(pipe, bag, truth, speed=1.0, free=False, motion_s=None):
 def count_drops(pipe):
     """
     Return joint_states counts, the sim stopped: published while the demo listened, seen by it,
-    received by the robot recognizer, and the sim's own count in its last diagnostics.
+    received by the robot recognizer, and the sim's own count in its last diagnostics (up to
+    a diagnostics period old).
 
     The recognizer may have matched the sim before the demo did, so it can receive more than
     the demo saw; it must not receive fewer (a drop).
@@ -339,7 +340,7 @@ def main(argv=None):
     if drops:
         print(f'joint_states: {drops[0]} published by the sim while the demo listened, '
               f'{drops[1]} seen by the demo, {drops[2]} received by the robot recognizer '
-              f'(the sim reported {drops[3]} published in all, before it was stopped)')
+              f"(the sim's last report before it was stopped: {drops[3]} published)")
     print('exit codes: ' + ', '.join(f'{k} {v}' for k, v in codes.items()))
     return 0 if all(v == 0 for v in codes.values()) else 1
 
