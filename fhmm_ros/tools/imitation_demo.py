@@ -233,11 +233,11 @@ def imitate_take(pipe, bag, truth, speed=1.0, free=False, motion_s=None):
 
 def count_drops(pipe):
     """
-    Return joint_states counts, the sim stopped: published while the demo listened, seen by it,
-    received by the robot recognizer, and the sim's own count in its last diagnostics (up to
-    a diagnostics period old).
+    Stop the sim; return its joint_states counts (published, seen, received, reported).
 
-    The recognizer may have matched the sim before the demo did, so it can receive more than
+    Published while the demo listened, seen by the demo, received by the robot recognizer,
+    and the sim's own count in its last diagnostics (up to a diagnostics period old). The
+    recognizer may have matched the sim before the demo did, so it can receive more than
     the demo saw; it must not receive fewer (a drop).
     """
     reported = int(pipe.diagnostic('/robot/sim', 'joint_states_published') or 0)
