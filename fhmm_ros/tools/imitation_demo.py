@@ -233,14 +233,11 @@ def imitate_take(pipe, bag, truth, speed=1.0, free=False, motion_s=None):
 
 def count_drops(pipe):
     """
-    Stop the sim; return its joint_states counts (published, seen, received, reported).
+    Stop the sim; return joint_states (published while the demo listened, seen, received).
 
-    Published while the demo listened, seen by the demo, received by the robot recognizer,
-    and the sim's own count in its last diagnostics (up to a diagnostics period old). The
-    recognizer may have matched the sim before the demo did, so it can receive more than
-    the demo saw; it must not receive fewer (a drop).
+    Published and seen count the 10 ms steps between the first and last stamp the demo saw;
+    the robot recognizer may have matched the sim before the demo did and count more.
     """
-    reported = int(pipe.diagnostic('/robot/sim', 'joint_states_published') or 0)
     pipe.stopped.add('sim')
     pipe.procs['sim'].send_signal(signal.SIGINT)
     pipe.procs['sim'].wait(timeout=30)
@@ -252,7 +249,7 @@ def count_drops(pipe):
     # the recognizer reports its count every diagnostics period: wait (bounded) until it has
     # reported every message the demo saw; a shortfall that persists is a drop
     pipe.wait(lambda: int(pipe.diagnostic(*key) or 0) >= seen, 10.0)
-    return published, seen, int(pipe.diagnostic(*key) or 0), reported
+    return published, seen, int(pipe.diagnostic(*key) or 0)
 
 
 def run(hdm05, labels, performer='dg', free=False, speed=1.0, out=sys.stdout):
@@ -340,7 +337,7 @@ def main(argv=None):
     if drops:
         print(f'joint_states: {drops[0]} published by the sim while the demo listened, '
               f'{drops[1]} seen by the demo, {drops[2]} received by the robot recognizer '
-              f"(the sim's last report before it was stopped: {drops[3]} published)")
+              f'(more when it subscribed before the demo)')
     print('exit codes: ' + ', '.join(f'{k} {v}' for k, v in codes.items()))
     return 0 if all(v == 0 for v in codes.values()) else 1
 
