@@ -27,10 +27,9 @@ and E[start of the run | c_t = c, y_1..t] = sum_s P(s_t = s | c_t = c, y_1..t) m
 Exits (end_switch, end_weights): motions played back to back end before the next one starts,
 and most end where their training takes did (durations.end_states). With end_switch set, the
 hazard depends on the state: rho_c(s) = rho + (end_switch - rho) e_c(s), e_c the model's end
-weights scaled
-to a maximum of 1 (none given: 1 everywhere), so a run is cut cheaply once its model has
-reached an end state and dearly inside it (a motion's own later phases are not taken for the
-start of another). The switch mass is then S_t = sum_c,s rho_c(s) alpha_{t-1}(c, s):
+weights scaled to a maximum of 1 (none given: 1 everywhere), so a run is cut cheaply once its
+model has reached an end state and dearly inside it (a motion's own later phases are not
+taken for the start of another). The switch mass is then S_t = sum_c,s rho_c(s) alpha_{t-1}(c, s):
 
     alpha_t(c, s) = b_c(y_t, s) [(A_c' ((1 - rho_c) alpha_{t-1}(c)))(s) + (S_t / C) entry_c(s)]
 
@@ -177,6 +176,7 @@ class ContinuousScorer:
                 log_mass = _logsumexp(np.concatenate([(a + h[0]).ravel() for a, h
                                                       in zip(self._alpha, self._hazards)]))
                 log_switch = float(log_mass) - np.log(self.n_models)
+                stays = np.empty(self.n_models)     # log P(c_t = c, no switch | y_1..t-1)
             for k, (idx, g) in enumerate(self._groups):
                 rows = log_bs[idx] if stacked else np.array([log_bs[i] for i in idx])
                 log_b = self.scale * rows + self._scaled_offsets[k]
@@ -191,7 +191,9 @@ class ContinuousScorer:
                         log_stay = self._log_stay
                     else:   # a state's own hazard: stay (1 - rho_c(s)), switch S_t / C
                         switch = log_switch + g.log_entry
-                        la = (self._alpha[k] + self._hazards[k][1])[:, None]
+                        kept = self._alpha[k] + self._hazards[k][1]
+                        stays[idx] = _logsumexp(kept)
+                        la = kept[:, None]
                         log_stay = 0.0
                     if self.track_entry:     # alpha and alpha * m in one batched step
                         la = np.concatenate([la, la + self._log_m[k][:, None]], axis=1)
@@ -207,9 +209,6 @@ class ContinuousScorer:
             if self._hazards is None or self._alpha is None:
                 log_prior_class = np.log(self._stay * self.posterior + self._switch_each)
             else:
-                stays = np.empty(self.n_models)
-                for k, (idx, _) in enumerate(self._groups):
-                    stays[idx] = _logsumexp(self._alpha[k] + self._hazards[k][1])
                 log_prior_class = np.logaddexp(stays, log_switch)
         norm = float(_logsumexp(log_class))
         self._alpha = [la - norm for la in joint]
