@@ -25,9 +25,10 @@ beside the segment scorer, and a change of its label cuts the segment where the 
 estimates the new run began (at most BACKDATE_S back, so the segment scorer runs BACKDATE_S
 behind); each segment is then scored whole from the models' start states, as with any
 segment. Its switch, scale, entry and end_switch: the library's 'segment_switching' record,
-else its continuous ones. end_switch (None: off) is the switch hazard at a model's end states, the
-states its training takes ended in (provenance 'end_states', core/durations.py), switch the
-hazard elsewhere (core/continuous.py): a motion is not cut before its model has played it.
+else its continuous ones. end_switch (None: off) is the switch hazard at a model's end
+states, those its training takes ended in (provenance 'end_states', core/durations.py;
+a model without them gets end_switch in every state), switch the hazard elsewhere
+(core/continuous.py): a motion is not cut before its model has played it.
 
 Window scales: the window (and the 'labels' boundary window) may be scored over several
 lengths at once, window_scales x window_s (e.g. 1 and 2): a model's score is the mean over
@@ -40,7 +41,8 @@ stream: current() is argmax P(label | everything so far), and push() returns a s
 time that label changes, cut where the filter estimates the new label's run began
 (E[start of the run | label, stream so far], at most BACKDATE_S back): no delay. Its free
 parameters (switch hazard, emission scale, entry distribution) come from the library's
-calibration record, chosen on LOPO inner folds (fhmm_ros.experiments.lopo), and so is end_switch.
+calibration record, chosen on LOPO inner folds (fhmm_ros.experiments.lopo), as is
+end_switch.
 
 Everything here is O(1) per sample: the models' filters are incremental, the resampler
 keeps one previous sample and the delay lines are bounded.

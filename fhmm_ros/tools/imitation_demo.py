@@ -235,8 +235,9 @@ def count_drops(pipe):
     """
     Stop the sim; return joint_states (published while the demo listened, seen, received).
 
-    Published and seen count the 10 ms steps between the first and last stamp the demo saw;
-    the robot recognizer may have matched the sim before the demo did and count more.
+    Published counts the 10 ms steps between the first and last stamp the demo saw, seen the
+    distinct ones it saw; the robot recognizer may have matched the sim before the demo did
+    and count more.
     """
     pipe.stopped.add('sim')
     pipe.procs['sim'].send_signal(signal.SIGINT)
