@@ -76,6 +76,23 @@ def test_densities_given_to_a_bank_are_those_it_would_compute(library):
         assert np.array_equal(a, b)
 
 
+def test_one_frames_densities_serve_a_segment_bank_and_a_window_labeller(library):
+    # The engine's automatic boundaries score each frame once: a segment bank's groups feed
+    # the labeller's windows and the per-model rows the switching filter reads.
+    models, X = library
+    segment, labeller = BankScorer(models), MultiWindowScorer(models, [8, 16])
+    own_segment, own_labeller = BankScorer(models), MultiWindowScorer(models, [8, 16])
+    for y in X:
+        densities = segment.group_densities(y)
+        rows = segment.log_densities(y, densities)
+        for m, row in zip(models, rows):
+            np.testing.assert_allclose(row, frame_log_densities(m, y), rtol=1e-12)
+        (a, na), (b, nb) = labeller.update(y, densities), own_labeller.update(y)
+        assert na == nb and np.array_equal(a, b)
+        (a, na), (b, nb) = segment.update(y, densities), own_segment.update(y)
+        assert na == nb and np.array_equal(a, b)
+
+
 def test_bank_reset_starts_a_new_segment(library):
     models, X = library
     bank = BankScorer(models)

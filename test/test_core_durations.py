@@ -1,7 +1,8 @@
 """Duration statistics and end states of training takes, and the model-derived fallback."""
 from fhmm_ros.core import FactorialHMM, GaussianHMM
 from fhmm_ros.core.durations import (chain_expected_frames, duration_stats, end_states,
-                                     expected_frames, generation_stats, stored_end_weights,
+                                     expected_frames, final_state_weights, generation_stats,
+                                     stored_end_weights, stored_or_final_end_weights,
                                      stored_stats, typical_frames)
 import numpy as np
 import pytest
@@ -94,3 +95,27 @@ def test_generation_stats_round_trip_through_a_provenance():
                                atol=1e-5)
     assert stored_end_weights(model, {}) is None            # an old library
     assert stored_end_weights(model, {'end_states': [[7, 1.0]]}) is None   # no such state
+
+
+def test_without_stored_end_states_a_left_to_right_chain_ends_in_its_last_state():
+    lr = hmm_with_means(left_to_right([0.8, 0.8]), [[0.0], [1.0], [2.0]])
+    np.testing.assert_array_equal(final_state_weights(lr), [0, 0, 1])
+    ergodic = hmm_with_means(np.full((3, 3), 1 / 3), [[0.0], [1.0], [2.0]])
+    np.testing.assert_allclose(final_state_weights(ergodic), np.full(3, 1 / 3))
+    # chains (left-to-right of 3, ergodic of 2): the joint order is chain 0 slowest
+    model = FactorialHMM(n_chains=2, n_states=[3, 2])
+    model.startprob_ = [np.eye(3)[0], np.full(2, 0.5)]
+    model.transmat_ = [left_to_right([0.8, 0.8]), np.full((2, 2), 0.5)]
+    model.means_ = [np.zeros((3, 1)), np.zeros((2, 1))]
+    model.covars_ = np.ones(1)
+    e = final_state_weights(model)
+    expect = np.zeros((3, 2))
+    expect[2, :] = 0.5
+    np.testing.assert_allclose(e, expect.ravel())
+    # the stored end states win; an old library (none stored) gets the fallback
+    takes = [np.r_[np.zeros(5), np.ones(6)][:, None]]
+    stats = generation_stats(lr, takes, 30.0)
+    np.testing.assert_allclose(stored_or_final_end_weights(lr, stats),
+                               stored_end_weights(lr, stats))
+    assert int(np.argmax(stored_or_final_end_weights(lr, stats))) == 1
+    np.testing.assert_array_equal(stored_or_final_end_weights(lr, {}), [0, 0, 1])

@@ -151,6 +151,28 @@ def test_an_end_switch_uses_each_models_stored_end_states(lib):
     assert seg.continuous == record['continuous']
 
 
+def test_a_model_without_stored_end_states_ends_where_its_chains_do(lib):
+    """No end_states (a hand-built library): left-to-right chains end in their last states."""
+    record = {'continuous': {'switch': 1e-4, 'scale': 0.2, 'entry': 'start', 'end_switch': 0.05}}
+    cal = Library(list(lib), records={'recognition': record})
+    X = np.concatenate([wave(0.5, 40, np.random.default_rng(7)),
+                        wave(2.0, 40, np.random.default_rng(8)) + SHIFT['fast']])
+    engine = StreamRecognizer(cal, mode='continuous', window_s=0.5, min_duration_s=0.0)
+    models = [m.model for m in lib]
+    last = np.eye(16)[15]            # both chains (4 states, left-to-right) in their last state
+    oracle = ContinuousScorer(models, 1e-4, 'start', scale=0.2, end_switch=0.05,
+                              end_weights=[last, last])
+    anywhere = ContinuousScorer(models, 1e-4, 'start', scale=0.2, end_switch=0.05)
+    _, live = feed(engine, X)
+    differs = False
+    for y, result in zip(X, live):
+        log_bs = [frame_log_densities(m, y) for m in models]
+        post = oracle.update(log_bs)
+        differs |= not np.allclose(anywhere.update(log_bs), post, atol=1e-6)
+        np.testing.assert_allclose(result.posterior, post, rtol=0, atol=1e-12)
+    assert differs        # not end_switch in every state
+
+
 @FUZZ
 @given(stream=stamp_streams)
 def test_fuzzed_stamps_are_refused_and_recovered_from_as_in_the_other_modes(stream):

@@ -243,18 +243,20 @@ class BankScorer:
         y = np.asarray(y, dtype=float)
         return [g.log_densities(y) for _, g in self._groups]
 
-    def log_densities(self, y):
+    def log_densities(self, y, densities=None):
         """
         Return one frame's log-densities per model: a list of (K_m,) arrays, bank order.
 
         When every model has one kind and chain shape (one group): one (n_models, K) array.
+        densities: the frame's group_densities(y) if already computed (then y is not read).
         """
-        y = np.asarray(y, dtype=float)
+        if densities is None:
+            densities = self.group_densities(y)
         if len(self._groups) == 1 and self._groups[0][0] == list(range(len(self.models))):
-            return self._groups[0][1].log_densities(y)
+            return densities[0]
         out = [None] * len(self.models)
-        for idx, g in self._groups:
-            for i, row in zip(idx, g.log_densities(y)):
+        for (idx, _), group in zip(self._groups, densities):
+            for i, row in zip(idx, group):
                 out[i] = row
         return out
 
@@ -297,11 +299,16 @@ class MultiWindowScorer:
         for bank in self.banks:
             bank.reset()
 
-    def update(self, y):
-        """Add one frame y (D,); return (mean per-frame log P x frames, frames)."""
+    def update(self, y, densities=None):
+        """
+        Add one frame y (D,); return (mean per-frame log P x frames, frames).
+
+        densities: the frame's group_densities(y) from a bank of the same models, if known.
+        """
         if len(self.banks) == 1:
-            return self.banks[0].update(y)
-        densities = self.banks[0].group_densities(y)
+            return self.banks[0].update(y, densities)
+        if densities is None:
+            densities = self.banks[0].group_densities(y)
         per_frame, frames = 0.0, 0
         for bank in self.banks:
             log_p, n = bank.update(y, densities)

@@ -136,3 +136,30 @@ def stored_end_weights(model, provenance):
     if not np.all(np.isfinite(e)) or np.any(e < 0) or not e.sum() > 0:
         return None
     return e / e.sum()
+
+
+def final_state_weights(model):
+    """
+    Return the (K,) end weights a model's transitions alone imply (the stored ones' fallback).
+
+    A left-to-right chain (no transition back, a_ij = 0 for j < i) ends in its last state;
+    any other chain may end anywhere (equal weight). The joint weights are their product, in
+    the joint-state order of chain_parameters (chain 0 slowest), summing to 1.
+    """
+    _, transmats = model.chain_parameters()
+    joint = np.ones(1)
+    for A in transmats:
+        A = np.asarray(A, dtype=float)
+        if np.all(np.tril(A, -1) == 0):
+            w = np.zeros(len(A))
+            w[-1] = 1.0
+        else:
+            w = np.full(len(A), 1.0 / len(A))
+        joint = np.outer(joint, w).ravel()
+    return joint
+
+
+def stored_or_final_end_weights(model, provenance):
+    """Return the (K,) end weights stored in a provenance, else final_state_weights(model)."""
+    stored = stored_end_weights(model, provenance)
+    return final_state_weights(model) if stored is None else stored

@@ -27,7 +27,8 @@ behind); each segment is then scored whole from the models' start states, as wit
 segment. Its switch, scale, entry and end_switch: the library's 'segment_switching' record,
 else its continuous ones. end_switch (None: off) is the switch hazard at a model's end
 states, those its training takes ended in (provenance 'end_states', core/durations.py;
-a model without them gets end_switch in every state), switch the hazard elsewhere
+without them, where its transitions end: a left-to-right chain's last state, any state of
+another chain; durations.stored_or_final_end_weights), switch the hazard elsewhere
 (core/continuous.py): a motion is not cut before its model has played it.
 
 Window scales: the window (and the 'labels' boundary window) may be scored over several
@@ -53,7 +54,7 @@ import math
 
 from fhmm_ros.core.bank import BankScorer, MultiWindowScorer
 from fhmm_ros.core.continuous import ContinuousScorer
-from fhmm_ros.core.durations import stored_end_weights
+from fhmm_ros.core.durations import stored_or_final_end_weights
 from fhmm_ros.core.features import FeatureMap
 import numpy as np
 
@@ -221,7 +222,7 @@ class StreamRecognizer:
             if not self.scale > 0:
                 raise ValueError(f'scale must be positive, got {self.scale!r}')
             end_switch = self.continuous['end_switch']
-            ends = [stored_end_weights(m.model, getattr(m, 'provenance', None))
+            ends = [stored_or_final_end_weights(m.model, getattr(m, 'provenance', None))
                     for m in library] if end_switch is not None else None
             switching = ContinuousScorer(models, self.continuous['switch'],
                                          self.continuous['entry'], self.offsets, self.scale,
@@ -273,7 +274,8 @@ class StreamRecognizer:
         if self._labeller is not None:
             self._labeller.reset()
         if self._auto:
-            self._pending = collections.deque()   # grid frames not yet in the segment bank
+            self._pending = collections.deque()   # (grid frame, its densities) not yet in
+            #                                       the segment bank
             self._fed = 0                         # grid index of the next frame to feed
             self._current_label = None            # the window label the segment stands for
             self._run_label, self._run_start = None, 0
@@ -401,22 +403,24 @@ class StreamRecognizer:
     # -- automatic boundaries ('labels') -----------------------------------------------------
     def _feed(self):
         """Move the oldest pending frame into the segment bank."""
-        self._log_p, self._n = self._bank.update(self._pending.popleft())
+        frame, densities = self._pending.popleft()
+        self._log_p, self._n = self._bank.update(frame, densities)
         self._fed += 1
 
     def _label_frame(self, frame):
         """Label one grid frame; note a boundary; keep the segment `delay` behind."""
-        self._pending.append(frame)
+        densities = self._bank.group_densities(frame)   # scored once: labeller and segment
+        self._pending.append((frame, densities))
         if self._switcher is not None:
-            self._switch_frame(frame)
+            self._switch_frame(frame, densities)
         else:
-            self._window_label_frame(frame)
+            self._window_label_frame(frame, densities)
         while len(self._pending) > self.delay and (self._cut is None or self._fed < self._cut):
             self._feed()
 
-    def _switch_frame(self, frame):
+    def _switch_frame(self, frame, densities):
         """Filter one frame by the switching model; its label change cuts where the run began."""
-        posterior = self._switcher.update(self._bank.log_densities(frame))
+        posterior = self._switcher.update(self._bank.log_densities(frame, densities))
         label = int(np.argmax(posterior))
         if self._current_label is None:
             self._current_label = label
@@ -426,9 +430,9 @@ class StreamRecognizer:
                 self._cut = min(max(begun, self._fed, self._first + 1), self._k)
             self._current_label = label
 
-    def _window_label_frame(self, frame):
+    def _window_label_frame(self, frame, densities):
         """Window-label one frame; a new label holding hold frames cuts lag frames before it."""
-        log_w, n_w = self._labeller.update(frame)
+        log_w, n_w = self._labeller.update(frame, densities)
         if n_w >= self.min_frames:
             label = int(np.argmax(log_w / n_w + self.offsets))
             if label != self._run_label:
