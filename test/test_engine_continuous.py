@@ -4,7 +4,7 @@ from fhmm_ros.core.continuous import ContinuousScorer
 from fhmm_ros.core.engine import Rejected, StreamRecognizer
 from fhmm_ros.core.online import frame_log_densities
 from fhmm_ros.library import Library, MotionModel
-from hypothesis import given
+from hypothesis import example, given
 import numpy as np
 import pytest
 from streams import JOINTS, RATE, wave
@@ -175,6 +175,7 @@ def test_a_model_without_stored_end_states_ends_where_its_chains_do(lib):
 
 @FUZZ
 @given(stream=stamp_streams)
+@example(stream=(0.0, [0.0, 0.09375, 0.09375]))   # a segment long enough to close at the restart
 def test_fuzzed_stamps_are_refused_and_recovered_from_as_in_the_other_modes(stream):
     start, step_list = stream
     shipped = SHIPPED
@@ -205,7 +206,10 @@ def test_fuzzed_stamps_are_refused_and_recovered_from_as_in_the_other_modes(stre
     fresh = fuzz_engine(shipped)
     for k, y in enumerate(CLEAN):
         a, b = eng.push(far + k / shipped.rate_hz, y), fresh.push(far + k / shipped.rate_hz, y)
-        assert (a is None) == (b is None)
+        if k == 0:     # the restart closes the old stream's segment, if it is long enough
+            assert b is None and (a is None or a.frames >= eng.min_frames)
+        else:
+            assert (a is None) == (b is None)
         ra, rb = eng.current(), fresh.current()
         assert (ra is None) == (rb is None)
         if ra is not None:
