@@ -55,11 +55,23 @@ def test_velocity_settings_parse_name_and_keep_old_cache_keys():
     plain = lopo.Settings(kind='hmm', chains=1, states=20, min_covar=0.03)
     assert 'velocity_span' not in plain.record()       # position-only records as before
     assert plain.record() == {k: x for k, x in asdict(plain).items()
-                              if 'velocity' not in k and k != 'emission_dof'}
+                              if 'velocity' not in k and k not in ('emission_dof', 'states_per_s')}
     takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
     assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
     with pytest.raises(ValueError):
         lopo.parse_settings('hmm:20@0.03+v')
+
+
+def test_states_per_second_settings_parse_name_and_train_as_train_would():
+    d = lopo.Settings(**lopo.parse_settings('hmm:20@0.03+v4x0.2+t10+d7'))
+    assert d.states_per_s == 7.0 and d.emission_dof == 10.0 and d.states == 20
+    assert d.name == 'HMM-20 floor 0.03 + velocity 4x0.2 (>= 7 states/s), Student-t 10'
+    args = d.train_arguments()
+    assert args[args.index('--states-per-second') + 1] == '7'
+    plain = lopo.Settings(**lopo.parse_settings('hmm:20@0.03+v4x0.2+t10'))
+    takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
+    assert lopo.fingerprint(plain, takes) != lopo.fingerprint(d, takes)
+    assert 'states_per_s' not in plain.record()
 
 
 def test_student_t_settings_share_the_fold_training_of_their_gaussian_twin():

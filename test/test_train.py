@@ -90,6 +90,24 @@ def test_take_shorter_than_the_chain_is_an_error_naming_it_or_skipped(tmp_path, 
     assert 'skipping take take2' in capsys.readouterr().err
 
 
+def test_states_per_second_gives_long_motions_more_states(tmp_path, capsys):
+    rng = np.random.default_rng(3)
+    data = {'slow': [(m.source, m) for m in synthetic('slow', 3, rng, frames=90)],   # 3 s
+            'fast': [(m.source, m) for m in synthetic('fast', 2, rng, frames=30)]}   # 1 s
+    assert build.states_of(data, 4) == {'slow': 4, 'fast': 4}
+    assert build.states_of(data, 4, 2.5) == {'slow': 8, 'fast': 4}     # round(7.5), at least 4
+    lib = build.train_library(data, tmp_path / 'lib', kind='hmm', states=4, iterations=2,
+                              progress=False, states_per_s=2.5)
+    assert (lib['slow'].states, lib['fast'].states) == (8, 4)
+    assert lib['slow'].provenance['states_per_s'] == 2.5
+    with pytest.raises(tdata.TrainingError, match='positive'):
+        build.states_of(data, 4, 0.0)
+    with pytest.raises(SystemExit):
+        train.main(['x', '--out', str(tmp_path / 'b'), '--select', 'bic',
+                    '--states-per-second', '3'])
+    assert '--states-per-second sizes a plain library' in capsys.readouterr().err
+
+
 def test_hmm_option_trains_single_chain_models(tmp_path):
     rng = np.random.default_rng(2)
     data = {'fast': [(m.source, m) for m in synthetic('fast', 2, rng)]}

@@ -92,6 +92,7 @@ class Settings:
     velocity_span: int = 0         # frames (0: the models observe positions only)
     velocity_weight: float = 0.1   # seconds
     emission_dof: float = None     # recognition's Student-t degrees (None: Gaussian)
+    states_per_s: float = None     # long motions get more states (build.states_of; None: not)
 
     @property
     def emission(self):
@@ -111,6 +112,8 @@ class Settings:
         name = f'{shape} floor {self.min_covar:g}'
         if self.velocity_span:
             name += f' + velocity {self.velocity_span}x{self.velocity_weight:g}'
+        if self.states_per_s is not None:
+            name += f' (>= {self.states_per_s:g} states/s)'
         if self.emission_dof is not None:
             name += f', Student-t {self.emission_dof:g}'
         return name
@@ -122,6 +125,8 @@ class Settings:
             del out['velocity_span'], out['velocity_weight']
         if self.emission_dof is None:
             del out['emission_dof']
+        if self.states_per_s is None:
+            del out['states_per_s']
         return out
 
     def training_record(self):
@@ -140,6 +145,8 @@ class Settings:
                      f'{self.velocity_weight:g}']
         if self.emission_dof is not None:
             args += ['--emission-dof', f'{self.emission_dof:g}']
+        if self.states_per_s is not None:
+            args += ['--states-per-second', f'{self.states_per_s:g}']
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
@@ -147,18 +154,21 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally '+v4' or '+v4x0.1' (velocities), '+t5'.
+    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally '+v4' or '+v4x0.1', '+t5', '+d7'.
 
     Iterations and seed come from the caller; +vSPAN[xWEIGHT] adds the joint velocities over
     SPAN frames, times WEIGHT seconds (default 0.1), to what the models observe; +tDOF scores
-    recognition's frames by a Student-t of DOF degrees of freedom (fhmm_ros.core.scoring).
+    recognition's frames by a Student-t of DOF degrees of freedom (fhmm_ros.core.scoring);
+    +dRATE gives a class at least RATE states per second of its median take (the states are
+    then a minimum: fhmm_ros.training.build.states_of).
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)'
-                         r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?', text.strip())
+                         r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
+                         r'(?:\+d([0-9.eE]+))?', text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
-    kind, chains, states, floor, span, weight, dof = match.groups()
+    kind, chains, states, floor, span, weight, dof, per_s = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
@@ -168,6 +178,8 @@ def parse_settings(text):
         out['velocity_weight'] = float(weight) if weight is not None else 0.1
     if dof is not None:
         out['emission_dof'] = float(dof)
+    if per_s is not None:
+        out['states_per_s'] = float(per_s)
     return out
 
 
@@ -221,7 +233,8 @@ def train_models(takes, settings, out, jobs=1):
         data, out, kind=settings.kind, chains=settings.chains, states=settings.states,
         topology=settings.topology, iterations=settings.iterations, tol=None,
         seed=settings.seed, jobs=jobs, short_takes='skip', min_covar=settings.min_covar,
-        features=settings.features, progress=False, data_name='HDM05 (LOPO fold)',
+        features=settings.features, states_per_s=settings.states_per_s, progress=False,
+        data_name='HDM05 (LOPO fold)',
         description=f'LOPO fold library: {settings.name}, performers '
         f'{", ".join(performers(takes))}')
 
@@ -783,8 +796,12 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
     from fhmm_ros.core.engine import RECORD
     lib = load_library(folder)
     for m in lib:
-        shape = (m.kind, m.chains, m.states, m.provenance.get('min_covar'))
-        if shape != (settings.kind, settings.chains, settings.states, settings.min_covar):
+        per_s = m.provenance.get('states_per_s')
+        states = settings.states if per_s is None or m.states < settings.states else None
+        shape = (m.kind, m.chains, m.states if states else None, m.provenance.get('min_covar'),
+                 per_s)
+        if shape != (settings.kind, settings.chains, states, settings.min_covar,
+                     settings.states_per_s):
             raise ValueError(f'{folder}: model {m.label!r} is {shape} (kind, chains, states, '
                              f'variance floor), not the calibrated {settings.name}')
     record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed)

@@ -48,6 +48,8 @@ def description(s):
     """Return the index description written from the settings."""
     shape = (f'{s["chains"]} chains x {s["states"]} {s["topology"]} states' if
              s['model'] == 'fhmm' else f'{s["states"]} {s["topology"]} states')
+    if s.get('states_per_s') is not None:
+        shape += f', more for long motions ({s["states_per_s"]:g} per second of a take)'
     takes = 'all takes' if s['exemplars'] == 'all' else f'{s["exemplars"]} takes'
     floor = '' if s.get('min_covar') is None else f', variance floor {s["min_covar"]:g} rad^2'
     if s.get('velocity_span'):
@@ -79,7 +81,8 @@ def calibrate(out, data, s, cache, jobs):
                              min_covar=s['min_covar'], seed=s['seed'], topology=s['topology'],
                              velocity_span=int(s.get('velocity_span', 0)),
                              velocity_weight=float(s.get('velocity_weight', 0.1)),
-                             emission_dof=s.get('emission_dof'))
+                             emission_dof=s.get('emission_dof'),
+                             states_per_s=s.get('states_per_s'))
     window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,

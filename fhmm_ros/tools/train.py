@@ -46,6 +46,9 @@ def parser():
                    help='Markov chains of an FHMM (default 2)')
     p.add_argument('--states', type=positive_int, default=DEFAULTS['states'],
                    help='states per chain (default 15)')
+    p.add_argument('--states-per-second', type=float, default=None, metavar='RATE',
+                   help='give a long motion more states: max(--states, RATE x the median '
+                   'length of its takes in seconds) per chain (default: --states for all)')
     p.add_argument('--topology', choices=('left-to-right', 'ergodic'),
                    default=DEFAULTS['topology'])
     p.add_argument('--iterations', type=positive_int, default=DEFAULTS['iterations'],
@@ -133,7 +136,8 @@ def _train(args, runner):
         return build.select_library(data, args.out, candidates, args.select,
                                     restarts=args.restarts, folds=args.select_folds, **common)
     return build.train_library(data, args.out, kind=args.model, chains=args.chains,
-                               states=args.states, topology=args.topology, **common)
+                               states=args.states, topology=args.topology,
+                               states_per_s=args.states_per_second, **common)
 
 
 def main(argv=None):
@@ -149,6 +153,9 @@ def main(argv=None):
         parser().error('--out DIR is required')
     if bool(args.source) == bool(args.bag):
         parser().error('give a source folder or --bag PATH (not both)')
+    if args.states_per_second is not None and (args.select or args.hybrid):
+        parser().error('--states-per-second sizes a plain library; --select and --hybrid '
+                       'choose their own shapes')
     try:
         with runner_of(args) as runner:
             lib = _train(args, runner)

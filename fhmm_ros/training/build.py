@@ -83,7 +83,7 @@ def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=
         jobs=jobs, exemplars=s['exemplars'], data_name=s['data_name'], licence=s['licence'],
         attribution=attribution, progress=progress, description=description,
         short_takes=s['short_takes'], min_covar=s.get('min_covar'),
-        features=features_of(s), emission=emission_of(s))
+        features=features_of(s), emission=emission_of(s), states_per_s=s.get('states_per_s'))
 
 
 def emission_of(settings):
@@ -98,11 +98,31 @@ def features_of(settings):
                       float(settings.get('velocity_weight', 0.1)))
 
 
+def states_of(data, states, states_per_s=None):
+    """
+    Return {label: states per chain} of data {label: [(take name, Motion)]}.
+
+    states_per_s None: `states` for every label. Otherwise a long motion gets more:
+    max(states, round(states_per_s x the median length of its takes in seconds)), so that a
+    state covers about as much of the motion in every class (lieDownFloor's takes last ~6 s,
+    most classes' 1-3 s).
+    """
+    if states_per_s is None:
+        return {label: int(states) for label in data}
+    if not states_per_s > 0:
+        raise TrainingError(f'states per second must be positive, got {states_per_s!r}')
+    out = {}
+    for label, items in data.items():
+        seconds = float(np.median([len(m) / m.rate for _, m in items])) if items else 0.0
+        out[label] = max(int(states), int(round(states_per_s * seconds)))
+    return out
+
+
 def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to-right',
                   iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
                   licence='unspecified', attribution=None, progress=True, description=None,
                   short_takes='error', min_covar=None, features=None,
-                  emission=None):
+                  emission=None, states_per_s=None):
     """
     Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
 
@@ -111,18 +131,29 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     choose_exemplars(seed) and listed in each model's provenance (with any skipped ones).
     min_covar: the variance floor (None: the core's default, not recorded); features: the
     FeatureMap the models observe (None: the positions); emission: how recognition scores
-    their frames (a scoring.Emission; None: the Gaussians EM fits).
+    their frames (a scoring.Emission; None: the Gaussians EM fits); states_per_s: more states
+    for long motions (states_of; None: `states` for all, recorded per model otherwise).
     """
     features = features or FeatureMap()
     chains = 1 if kind == 'hmm' else int(chains)
-    spec = {'family': kind, 'n_states': int(states), 'topology': topology}
-    if kind == 'fhmm':
-        spec['n_chains'] = chains
-    elif kind != 'hmm':
+    if kind not in ('fhmm', 'hmm'):
         raise TrainingError(f'model must be fhmm or hmm, got {kind!r}')
-    spec = with_floor([spec], min_covar)[0]
-    chosen, skipped, rate = prepare(data, kind, states, topology, short_takes, exemplars, seed)
-    tasks = [Task((label,), fit_task, {'spec': spec, 'sequences': seqs,
+    sizes = states_of(data, states, states_per_s)
+    specs, chosen, skipped, rates = {}, {}, {}, set()
+    for label, n in sorted(sizes.items()):
+        spec = {'family': kind, 'n_states': n, 'topology': topology}
+        if kind == 'fhmm':
+            spec['n_chains'] = chains
+        specs[label] = with_floor([spec], min_covar)[0]
+        c, s, r = prepare({label: data[label]}, kind, n, topology, short_takes, exemplars,
+                          seed)
+        chosen.update(c)
+        skipped.update(s)
+        rates.add(r)
+    if len(rates) != 1:
+        raise TrainingError(f'takes come at different rates {sorted(rates)}')
+    rate = rates.pop()
+    tasks = [Task((label,), fit_task, {'spec': specs[label], 'sequences': seqs,
                                        'iterations': int(iterations), 'tol': tol,
                                        'seed': int(seed)},
                   steps=int(iterations), size=sum(len(X) for X in seqs))
@@ -137,7 +168,9 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
             provenance['fit_errors'] = result['errors']
         if min_covar is not None:
             provenance['min_covar'] = float(min_covar)
-        model = model_of(spec, result['arrays'])
+        if states_per_s is not None:
+            provenance['states_per_s'] = float(states_per_s)
+        model = model_of(specs[label], result['arrays'])
         with_model_facts(provenance, model, items, rate, features)
         models.append(MotionModel(label=label, model=model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
