@@ -102,6 +102,9 @@ def test_states_per_second_gives_long_motions_more_states(tmp_path, capsys):
     assert lib['slow'].provenance['states_per_s'] == 2.5
     with pytest.raises(tdata.TrainingError, match='positive'):
         build.states_of(data, 4, 0.0)
+    with pytest.raises(tdata.TrainingError, match=r'slow: 1 chains x 75 states \(25 states/s'):
+        build.train_library(data, tmp_path / 'big', kind='hmm', states=4, iterations=1,
+                            progress=False, states_per_s=25)   # the library could not load
     with pytest.raises(SystemExit):
         train.main(['x', '--out', str(tmp_path / 'b'), '--select', 'bic',
                     '--states-per-second', '3'])

@@ -32,6 +32,8 @@ FORMAT = 'fhmm_ros-motion-library'
 INDEX = 'index.yaml'
 ARRAYS = ('startprob', 'transmat', 'means', 'covars')
 MAX_INDEX_BYTES = 1 << 20
+MAX_CHAIN_STATES = 64            # chains x states a model may have (scored online per frame)
+MAX_JOINT_STATES = 100_000       # states ** chains
 NPY_HEADER_SLACK = 4096          # bytes an .npy header may add to its array's data
 _FILE_NAME = re.compile(r'^[A-Za-z0-9][A-Za-z0-9_.-]*\.npz$')
 _ZIP_EPOCH = (1980, 1, 1, 0, 0, 0)  # fixed member timestamps: same models, same bytes
@@ -208,7 +210,7 @@ def _load_entry(folder, index_path, i, entry):
     if chains < 1 or states < 1 or kind == 'hmm' and chains != 1:
         raise LibraryError(index_path, f'{where}.chains', f'chains={chains}, states={states} '
                            f'do not describe a {kind}')
-    if chains * states > 64 or states ** chains > 100_000:
+    if chains * states > MAX_CHAIN_STATES or states ** chains > MAX_JOINT_STATES:
         raise LibraryError(index_path, f'{where}.states', f'{chains} chains x {states} states '
                            'is beyond what the recognizer can score online')
     topology = require(entry, 'topology', str, index_path, where)

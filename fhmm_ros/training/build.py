@@ -14,6 +14,7 @@ from fhmm_ros.core.durations import generation_stats
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.library import MotionModel, save_library
+from fhmm_ros.library.storage import MAX_CHAIN_STATES, MAX_JOINT_STATES
 from fhmm_ros.training import hybrid
 from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
                                     TrainingError)
@@ -139,6 +140,13 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     if kind not in ('fhmm', 'hmm'):
         raise TrainingError(f'model must be fhmm or hmm, got {kind!r}')
     sizes = states_of(data, states, states_per_s)
+    for label, n in sorted(sizes.items()):
+        if chains * n > MAX_CHAIN_STATES or n ** chains > MAX_JOINT_STATES:
+            how = (f' ({states_per_s:g} states/s)' if states_per_s is not None and n > states
+                   else '')
+            raise TrainingError(f'{label}: {chains} chains x {n} states{how} is more than a '
+                                f'library may hold ({MAX_CHAIN_STATES} chains x states, '
+                                f'{MAX_JOINT_STATES} joint states)')
     specs, chosen, skipped, rates = {}, {}, {}, set()
     for label, n in sorted(sizes.items()):
         spec = {'family': kind, 'n_states': n, 'topology': topology}
