@@ -4,7 +4,7 @@ The leave-one-performer-out protocol (fhmm_ros.experiments.lopo) against oracles
 Hand-made figures, and on real HDM05 takes the tools it must agree with (Library.classify,
 the recognizer's engine).
 """
-from dataclasses import asdict
+from dataclasses import asdict, replace
 import math
 import pathlib
 
@@ -416,6 +416,9 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     assert 'continuous' in text and 'segment (switching)' in text
     with pytest.raises(ValueError, match='not the calibrated'):   # other settings
         lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)
+    with pytest.raises(ValueError, match='not the calibrated'):   # not trained per second
+        lopo.write_calibration(lib.path, takes, replace(chosen, states_per_s=5.0),
+                               window_s=1.0, cache=cache)
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')
     with pytest.raises(ValueError, match='labels'):
         lopo.write_calibration(others.path, takes, chosen, window_s=1.0, cache=cache)

@@ -796,14 +796,15 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
     from fhmm_ros.core.engine import RECORD
     lib = load_library(folder)
     for m in lib:
-        per_s = m.provenance.get('states_per_s')
-        states = settings.states if per_s is None or m.states < settings.states else None
-        shape = (m.kind, m.chains, m.states if states else None, m.provenance.get('min_covar'),
-                 per_s)
-        if shape != (settings.kind, settings.chains, states, settings.min_covar,
-                     settings.states_per_s):
+        shape = (m.kind, m.chains, m.states, m.provenance.get('min_covar'),
+                 m.provenance.get('states_per_s'))
+        states_ok = (m.states == settings.states if settings.states_per_s is None
+                     else m.states >= settings.states)     # long motions may have more
+        if not states_ok or shape[:2] + shape[3:] != (settings.kind, settings.chains,
+                                                      settings.min_covar, settings.states_per_s):
             raise ValueError(f'{folder}: model {m.label!r} is {shape} (kind, chains, states, '
-                             f'variance floor), not the calibrated {settings.name}')
+                             f'variance floor, states per second), not the calibrated '
+                             f'{settings.name}')
     record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed)
     if lopo_figures is not None:
         record['lopo'] = lopo_figures
