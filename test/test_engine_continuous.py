@@ -117,6 +117,17 @@ def test_library_calibration_sets_the_parameters_and_the_threshold(lib):
         StreamRecognizer(lib, mode='continuous', switch=1.0)
 
 
+def follows(live, X, models, oracle, other):
+    """Assert the live posteriors are the oracle filter's; return whether `other`'s differ."""
+    differs = False
+    for y, result in zip(X, live):
+        log_bs = [frame_log_densities(m, y) for m in models]
+        post = oracle.update(log_bs)
+        differs |= not np.allclose(other.update(log_bs), post, atol=1e-6)
+        np.testing.assert_allclose(result.posterior, post, rtol=0, atol=1e-12)
+    return differs
+
+
 def test_an_end_switch_uses_each_models_stored_end_states(lib):
     """end_switch: the filter's hazard is high at the end states the library recorded per model."""
     ends = {'slow': [[3, 1, 0.7], [3, 3, 0.3]], 'fast': [[2, 3, 1.0]]}
@@ -139,13 +150,7 @@ def test_an_end_switch_uses_each_models_stored_end_states(lib):
                               end_weights=weights)
     plain = ContinuousScorer(models, 1e-4, 'start', scale=0.2)
     _, live = feed(engine, X)
-    differs = False
-    for y, result in zip(X, live):
-        log_bs = [frame_log_densities(m, y) for m in models]
-        post = oracle.update(log_bs)
-        differs |= not np.allclose(plain.update(log_bs), post, atol=1e-6)
-        np.testing.assert_allclose(result.posterior, post, rtol=0, atol=1e-12)
-    assert differs        # the end states change the filter
+    assert follows(live, X, models, oracle, plain)        # the end states change the filter
     # the segment mode's switching boundaries take the same record key's fallback
     seg = StreamRecognizer(cal, mode='segment', boundaries='switching')
     assert seg.continuous == record['continuous']
@@ -164,13 +169,7 @@ def test_a_model_without_stored_end_states_ends_where_its_chains_do(lib):
                               end_weights=[last, last])
     anywhere = ContinuousScorer(models, 1e-4, 'start', scale=0.2, end_switch=0.05)
     _, live = feed(engine, X)
-    differs = False
-    for y, result in zip(X, live):
-        log_bs = [frame_log_densities(m, y) for m in models]
-        post = oracle.update(log_bs)
-        differs |= not np.allclose(anywhere.update(log_bs), post, atol=1e-6)
-        np.testing.assert_allclose(result.posterior, post, rtol=0, atol=1e-12)
-    assert differs        # not end_switch in every state
+    assert follows(live, X, models, oracle, anywhere)     # not end_switch in every state
 
 
 @FUZZ
