@@ -32,6 +32,12 @@ def test_performer_and_settings_parsing():
     s = lopo.Settings(kind='hmm', chains=1, states=15, min_covar=0.03)
     assert s.train_arguments()[:2] == ['--model', 'hmm'] and '--chains' not in \
         s.train_arguments() and '0.03' in s.train_arguments()
+    seg = lopo.Settings(**lopo.parse_settings('hmm:20@0.03+v4x0.2+t10+seg'))
+    assert seg.init == 'segments' and seg.name.endswith(', segments init, Student-t 10')
+    assert seg.train_arguments()[-2:] == ['--init', 'segments']
+    assert 'init' in seg.training_record() and 'init' not in s.training_record()   # old keys
+    both = lopo.parse_settings('hmm:20@0.03+r+seg')
+    assert both['recentre'] and both['init'] == 'segments'
 
 
 def test_window_candidates_parse_into_a_length_and_scales():
@@ -55,7 +61,8 @@ def test_velocity_settings_parse_name_and_keep_old_cache_keys():
     plain = lopo.Settings(kind='hmm', chains=1, states=20, min_covar=0.03)
     assert 'velocity_span' not in plain.record()       # position-only records as before
     assert plain.record() == {k: x for k, x in asdict(plain).items()
-                              if 'velocity' not in k and k not in ('emission_dof', 'states_per_s')}
+                              if 'velocity' not in k and k not in ('emission_dof', 'states_per_s',
+                                                                   'recentre', 'init')}
     takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
     assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
     with pytest.raises(ValueError):
@@ -418,6 +425,12 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
         lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)
     with pytest.raises(ValueError, match='not the calibrated'):   # not trained per second
         lopo.write_calibration(lib.path, takes, replace(chosen, states_per_s=5.0),
+                               window_s=1.0, cache=cache)
+    with pytest.raises(ValueError, match='started EM random'):   # not from segments
+        lopo.write_calibration(lib.path, takes, replace(chosen, init='segments'),
+                               window_s=1.0, cache=cache)
+    with pytest.raises(ValueError, match='is not recentred'):   # trained as they are
+        lopo.write_calibration(lib.path, takes, replace(chosen, recentre=True),
                                window_s=1.0, cache=cache)
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')
     with pytest.raises(ValueError, match='labels'):

@@ -12,13 +12,21 @@ class GaussianHMM(BaseChainModel):
     Gaussian HMM: ``startprob_`` (N,), ``transmat_`` (N, N), ``means_`` (N, D), ``covars_`` (N, D).
 
     transmat_[i, j] = P(s_t = j | s_{t-1} = i); covars_ are per-state diagonal variances.
+    init: 'random' (the paper's: random transitions, means drawn around the data mean) or
+    'segments' (each take cut into n_states equal runs of frames, in order: every state
+    starts at the mean and variance of its runs, a left-to-right chain's transitions at
+    their durations; deterministic, the usual start for a left-to-right HMM).
     """
 
+    INITS = ('random', 'segments')
+
     def __init__(self, n_states=15, topology='left-to-right', min_covar=1e-3, n_iter=100,
-                 tol=1e-2, random_state=None, verbose=False, init_params='stmc', params='stmc'):
+                 tol=1e-2, random_state=None, verbose=False, init_params='stmc', params='stmc',
+                 init='random'):
         super().__init__(topology, min_covar, n_iter, tol, random_state, verbose, init_params,
                          params)
         self.n_states = n_states
+        self.init = init
 
     def _chain_sizes(self):
         if int(self.n_states) < 1:
@@ -31,6 +39,10 @@ class GaussianHMM(BaseChainModel):
 
         Every state's variance starts at the data variance.
         """
+        if self.init not in self.INITS:
+            raise ValueError(f'init must be one of {self.INITS}, got {self.init!r}')
+        if self.init == 'segments':
+            return self._init_from_segments(sequences, rng)
         N = self._chain_sizes()[0]
         Y = np.concatenate(sequences)
         if 's' in self.init_params:
@@ -42,6 +54,33 @@ class GaussianHMM(BaseChainModel):
             self.means_ = rng.multivariate_normal(Y.mean(axis=0), cov, size=N, method='eigh')
         if 'c' in self.init_params:
             self.covars_ = np.tile(np.maximum(Y.var(axis=0), self.min_covar), (N, 1))
+
+    def _init_from_segments(self, sequences, rng):
+        """Initialise every state from its equal runs of each take (init='segments')."""
+        N = self._chain_sizes()[0]
+        Y = np.concatenate(sequences)
+        state = np.concatenate([np.minimum(np.arange(len(X)) * N // len(X), N - 1)
+                                for X in sequences])
+        frames = np.bincount(state, minlength=N)
+        seen = frames > 0
+        sums = np.zeros((N, Y.shape[1]))
+        np.add.at(sums, state, Y)
+        means = np.where(seen[:, None], sums / np.maximum(frames, 1)[:, None], Y.mean(axis=0))
+        if 's' in self.init_params:      # every take starts in state 0 (ergodic: mostly)
+            first = np.where(np.arange(N) == 0, 1.0, 1e-3) * topo.start_mask(N, self.topology)
+            self.startprob_ = first / first.sum()
+        if 't' in self.init_params:
+            if self.topology == 'left-to-right':
+                self.transmat_ = segment_transmat(frames, len(sequences))
+            else:
+                self.transmat_ = topo.random_transmat(N, self.topology, rng)
+        if 'm' in self.init_params:
+            self.means_ = means
+        if 'c' in self.init_params:
+            sq = np.zeros((N, Y.shape[1]))
+            np.add.at(sq, state, (Y - means[state]) ** 2)
+            var = np.where(seen[:, None], sq / np.maximum(frames, 1)[:, None], Y.var(axis=0))
+            self.covars_ = np.maximum(var, self.min_covar)
 
     def _validated(self):
         N = self._chain_sizes()[0]
@@ -129,3 +168,29 @@ class GaussianHMM(BaseChainModel):
             self.covars_ = update_state_covars(stats['g'], stats['gy'], stats['gyy'], means,
                                                self._covars, self.min_covar)
         self._validated()
+
+
+SKIP_SHARE = 0.1     # of a state's leaving mass, what segment_transmat gives the skip to i + 2
+
+
+def segment_transmat(frames, takes):
+    """
+    Return a left-to-right (Bakis) transition matrix from equal-run segmentation counts.
+
+    frames (N,): frames per state over all takes; takes: how many takes (each leaves every
+    state but the last once). A state stays with 1 - takes / frames (at least 0.5), leaves to
+    the next state with the rest but SKIP_SHARE of it, which goes two ahead: EM keeps a zero
+    transition at zero, so the skip must start above it. The last state is absorbing.
+    """
+    frames = np.asarray(frames, dtype=float)
+    N = len(frames)
+    stay = np.ones(N)
+    stay[:-1] = np.clip(1.0 - takes / np.maximum(frames[:-1], 1.0), 0.5, 1.0 - 1e-6)
+    A = np.diag(stay)
+    for i in range(N - 1):
+        move = 1.0 - stay[i]
+        if i + 2 < N:
+            A[i, i + 1], A[i, i + 2] = move * (1 - SKIP_SHARE), move * SKIP_SHARE
+        else:
+            A[i, i + 1] = move
+    return A

@@ -93,6 +93,8 @@ class Settings:
     velocity_weight: float = 0.1   # seconds
     emission_dof: float = None     # recognition's Student-t degrees (None: Gaussian)
     states_per_s: float = None     # long motions get more states (build.states_of; None: not)
+    recentre: bool = False         # performers moved onto one neutral pose (training.recentre)
+    init: str = 'random'           # how EM starts an HMM: 'random' or 'segments' (core.hmm)
 
     @property
     def emission(self):
@@ -114,6 +116,10 @@ class Settings:
             name += f' + velocity {self.velocity_span}x{self.velocity_weight:g}'
         if self.states_per_s is not None:
             name += f' (>= {self.states_per_s:g} states/s)'
+        if self.recentre:
+            name += ', recentred'
+        if self.init != 'random':
+            name += f', {self.init} init'
         if self.emission_dof is not None:
             name += f', Student-t {self.emission_dof:g}'
         return name
@@ -127,6 +133,10 @@ class Settings:
             del out['emission_dof']
         if self.states_per_s is None:
             del out['states_per_s']
+        if not self.recentre:
+            del out['recentre']
+        if self.init == 'random':
+            del out['init']
         return out
 
     def training_record(self):
@@ -147,6 +157,10 @@ class Settings:
             args += ['--emission-dof', f'{self.emission_dof:g}']
         if self.states_per_s is not None:
             args += ['--states-per-second', f'{self.states_per_s:g}']
+        if self.recentre:
+            args += ['--recentre-by', PERFORMER.pattern]
+        if self.init != 'random':
+            args += ['--init', self.init]
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
@@ -154,21 +168,24 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally '+v4' or '+v4x0.1', '+t5', '+d7'.
+    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally +v4[x0.1], +t5, +d7, +r, +seg.
 
     Iterations and seed come from the caller; +vSPAN[xWEIGHT] adds the joint velocities over
     SPAN frames, times WEIGHT seconds (default 0.1), to what the models observe; +tDOF scores
     recognition's frames by a Student-t of DOF degrees of freedom (fhmm_ros.core.scoring);
     +dRATE gives a class at least RATE states per second of its median take (the states are
-    then a minimum: fhmm_ros.training.build.states_of).
+    then a minimum: fhmm_ros.training.build.states_of); +r moves each training performer onto
+    one neutral pose before training (fhmm_ros.training.recentre); +seg starts EM from equal
+    runs of each take instead of at random (GaussianHMM init 'segments').
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)'
                          r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
-                         r'(?:\+d([0-9.eE]+))?', text.strip())
+                         r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?',
+                         text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
-    kind, chains, states, floor, span, weight, dof, per_s = match.groups()
+    kind, chains, states, floor, span, weight, dof, per_s, recentre, seg = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
@@ -180,6 +197,10 @@ def parse_settings(text):
         out['emission_dof'] = float(dof)
     if per_s is not None:
         out['states_per_s'] = float(per_s)
+    if recentre:
+        out['recentre'] = True
+    if seg:
+        out['init'] = 'segments'
     return out
 
 
@@ -234,6 +255,8 @@ def train_models(takes, settings, out, jobs=1):
         topology=settings.topology, iterations=settings.iterations, tol=None,
         seed=settings.seed, jobs=jobs, short_takes='skip', min_covar=settings.min_covar,
         features=settings.features, states_per_s=settings.states_per_s, progress=False,
+        recentre_by=PERFORMER.pattern if settings.recentre else None,
+        init=None if settings.init == 'random' else settings.init,
         data_name='HDM05 (LOPO fold)',
         description=f'LOPO fold library: {settings.name}, performers '
         f'{", ".join(performers(takes))}')
@@ -805,6 +828,15 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
             raise ValueError(f'{folder}: model {m.label!r} is {shape} (kind, chains, states, '
                              f'variance floor, states per second), not the calibrated '
                              f'{settings.name}')
+        recentred = 'recentred_by' in m.provenance
+        if recentred != bool(settings.recentre):
+            state = 'recentred' if recentred else 'not recentred'
+            raise ValueError(f'{folder}: model {m.label!r} is {state} (training.recentre), '
+                             f'unlike the calibrated {settings.name}')
+        init = m.provenance.get('init', 'random')
+        if init != settings.init:
+            raise ValueError(f'{folder}: model {m.label!r} started EM {init} (init), unlike '
+                             f'the calibrated {settings.name}')
     record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed)
     if lopo_figures is not None:
         record['lopo'] = lopo_figures

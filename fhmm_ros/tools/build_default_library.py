@@ -55,6 +55,10 @@ def description(s):
     if s.get('velocity_span'):
         floor += (f', observing joint positions and velocities (over {s["velocity_span"]} '
                   f'frames, x {s.get("velocity_weight", 0.1):g} s)')
+    if s.get('init') == 'segments':
+        floor += ', EM started from equal runs of each take'
+    if s.get('recentre_by'):
+        floor += ", each actor's takes moved onto one neutral pose"
     if s.get('emission_dof') is not None:
         floor += (f', recognition scoring each joint by a Student-t of {s["emission_dof"]:g} '
                   'degrees of freedom')
@@ -70,6 +74,16 @@ def lopo_cache(folder, reuse_stale):
     return lopo.FoldCache(folder, reuse_stale)
 
 
+def _recentre(s):
+    """Tell whether the settings recentre performers (the folds group them as LOPO does)."""
+    from fhmm_ros.experiments import lopo
+    pattern = s.get('recentre_by')
+    if pattern and pattern != lopo.PERFORMER.pattern:
+        raise ValueError(f'recentre_by {pattern!r}: LOPO folds group performers by '
+                         f'{lopo.PERFORMER.pattern!r}; use that')
+    return bool(pattern)
+
+
 def calibrate(out, data, s, cache, jobs):
     """Write the recognition record (unknown thresholds, window, cut lag) by LOPO folds."""
     from fhmm_ros.experiments import lopo
@@ -82,7 +96,8 @@ def calibrate(out, data, s, cache, jobs):
                              velocity_span=int(s.get('velocity_span', 0)),
                              velocity_weight=float(s.get('velocity_weight', 0.1)),
                              emission_dof=s.get('emission_dof'),
-                             states_per_s=s.get('states_per_s'))
+                             states_per_s=s.get('states_per_s'),
+                             recentre=_recentre(s), init=s.get('init') or 'random')
     window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,

@@ -78,6 +78,14 @@ def parser():
                    'degrees of freedom (fitted mean, variance as scale; robust to a joint a '
                    'new performer holds differently) instead of the Gaussian EM fits '
                    '(default: Gaussian; the default library uses 10)')
+    p.add_argument('--init', choices=('random', 'segments'), default=None,
+                   help="how EM starts an HMM: random (the paper's; default) or segments "
+                   '(each take cut into equal runs, one per state, in order)')
+    p.add_argument('--recentre-by', metavar='REGEX',
+                   help="move each performer's takes onto one neutral pose before training "
+                   "(the median of their take starts onto the performers' mean); performers "
+                   "are named by the regex's first group in the take name, e.g. "
+                   "'HDM_([A-Za-z0-9]+)_' (the default library does; see docs/training.md)")
     add_runner_arguments(p)
     g = p.add_argument_group('model selection and hybrid libraries (fhmm_ros.training)')
     g.add_argument('--select', choices=('bic', 'heldout'),
@@ -137,7 +145,8 @@ def _train(args, runner):
                                     restarts=args.restarts, folds=args.select_folds, **common)
     return build.train_library(data, args.out, kind=args.model, chains=args.chains,
                                states=args.states, topology=args.topology,
-                               states_per_s=args.states_per_second, **common)
+                               states_per_s=args.states_per_second,
+                               recentre_by=args.recentre_by, init=args.init, **common)
 
 
 def main(argv=None):
@@ -146,6 +155,8 @@ def main(argv=None):
     if args.add:
         if args.source or not (args.bag and args.label and args.models):
             parser().error('--add needs --models DIR, --bag PATH and --label NAME')
+        if args.recentre_by:
+            parser().error('--recentre-by trains a whole library; --add does not recentre')
         return adapt.run(args.models, args.bag, args.label, iterations=args.iterations,
                          tol=args.tol, seed=args.seed, distance_samples=args.distance_samples,
                          licence=args.licence, short_takes=args.short_takes, quiet=args.quiet)
@@ -156,6 +167,11 @@ def main(argv=None):
     if args.states_per_second is not None and (args.select or args.hybrid):
         parser().error('--states-per-second sizes a plain library; --select and --hybrid '
                        'choose their own shapes')
+    if args.init is not None and (args.select or args.hybrid or args.model != 'hmm'):
+        parser().error('--init starts a plain HMM library (--model hmm, not --select or '
+                       '--hybrid)')
+    if args.recentre_by and (args.select or args.hybrid):
+        parser().error('--recentre-by trains a plain library (not --select or --hybrid)')
     try:
         with runner_of(args) as runner:
             lib = _train(args, runner)

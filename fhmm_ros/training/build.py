@@ -15,7 +15,7 @@ from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.library.storage import MAX_CHAIN_STATES, MAX_JOINT_STATES
-from fhmm_ros.training import hybrid
+from fhmm_ros.training import hybrid, recentre
 from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
                                     TrainingError)
 from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse_specs,
@@ -84,7 +84,8 @@ def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=
         jobs=jobs, exemplars=s['exemplars'], data_name=s['data_name'], licence=s['licence'],
         attribution=attribution, progress=progress, description=description,
         short_takes=s['short_takes'], min_covar=s.get('min_covar'),
-        features=features_of(s), emission=emission_of(s), states_per_s=s.get('states_per_s'))
+        features=features_of(s), emission=emission_of(s), states_per_s=s.get('states_per_s'),
+        recentre_by=s.get('recentre_by'), init=s.get('init'))
 
 
 def emission_of(settings):
@@ -123,7 +124,7 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
                   iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
                   licence='unspecified', attribution=None, progress=True, description=None,
                   short_takes='error', min_covar=None, features=None,
-                  emission=None, states_per_s=None):
+                  emission=None, states_per_s=None, recentre_by=None, init=None):
     """
     Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
 
@@ -133,9 +134,21 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     min_covar: the variance floor (None: the core's default, not recorded); features: the
     FeatureMap the models observe (None: the positions); emission: how recognition scores
     their frames (a scoring.Emission; None: the Gaussians EM fits); states_per_s: more states
-    for long motions (states_of; None: `states` for all, recorded per model otherwise).
+    for long motions (states_of; None: `states` for all, recorded per model otherwise);
+    recentre_by: a regex grouping the takes by performer, whose groups are moved onto one
+    neutral pose first (fhmm_ros.training.recentre; recorded in the index as 'recentred');
+    init: how EM starts an HMM (None or 'random': the paper's random start; 'segments': from
+    equal runs of each take, core.hmm.GaussianHMM; recorded per model when set).
     """
+    if init not in (None, 'random', 'segments'):
+        raise TrainingError(f"init must be 'random' or 'segments', got {init!r}")
+    if init == 'segments' and kind != 'hmm':
+        raise TrainingError("init 'segments' starts an HMM; an FHMM starts at random")
     features = features or FeatureMap()
+    records = None
+    if recentre_by:
+        data, record = recentre.recentred(data, recentre_by)
+        records = {recentre.RECORD: record}
     chains = 1 if kind == 'hmm' else int(chains)
     if kind not in ('fhmm', 'hmm'):
         raise TrainingError(f'model must be fhmm or hmm, got {kind!r}')
@@ -152,6 +165,8 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
         spec = {'family': kind, 'n_states': n, 'topology': topology}
         if kind == 'fhmm':
             spec['n_chains'] = chains
+        if init is not None:
+            spec['init'] = init
         specs[label] = with_floor([spec], min_covar)[0]
         c, s, r = prepare({label: data[label]}, kind, n, topology, short_takes, exemplars,
                           seed)
@@ -178,13 +193,18 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
             provenance['min_covar'] = float(min_covar)
         if states_per_s is not None:
             provenance['states_per_s'] = float(states_per_s)
+        if recentre_by:
+            provenance['recentred_by'] = str(recentre_by)
+        if init is not None:
+            provenance['init'] = init
         model = model_of(specs[label], result['arrays'])
         with_model_facts(provenance, model, items, rate, features)
         models.append(MotionModel(label=label, model=model,
                                   joint_names=items[0][1].joint_names, rate_hz=rate,
                                   provenance=provenance, licence=licence, features=features,
                                   emission=emission or Emission()))
-    return save_library(out, models, attribution=attribution, description=description)
+    return save_library(out, models, attribution=attribution, description=description,
+                        records=records)
 
 
 def select_library(data, out, candidates, criterion='bic', iterations=100, tol=None, seed=0,
