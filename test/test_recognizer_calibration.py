@@ -124,7 +124,9 @@ def test_window_label_changes_are_logged_at_most_once_per_period(node):
     node, probe = node
     lines = Lines()
     node.get_logger = lambda: lines
-    probe.stream(np.concatenate([motion('squat1Reps'), motion('throwBasketball')]))
-    assert probe.wait_for(lambda: len(probe.labels) > 50)
+    X = np.concatenate([motion('squat1Reps'), motion('throwBasketball')])
+    probe.stream(X)
+    assert probe.wait_for(lambda: node.stats.accepted == len(X))
+    assert probe.wait_for(lambda: len(set(probe.labels)) >= 2)     # the label has changed
     window_lines = [t for t in lines.info_lines if t.startswith('window ')]
-    assert len(set(probe.labels)) >= 2 and len(window_lines) == 1
+    assert len(window_lines) == 1
