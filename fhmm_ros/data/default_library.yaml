@@ -5,6 +5,7 @@ model: hmm                   # fhmm or hmm (chosen by leave-one-performer-out, b
 chains: 1
 states: 20                   # per chain
 topology: left-to-right
+init: segments               # EM starts from equal runs of each take (LOPO inner folds, session 9)
 iterations: 100              # EM iterations, exactly (tol: null)
 tol: null
 seed: 0
@@ -26,64 +27,68 @@ recognition:
   window_s: 1.0
   window_scales: [1.0, 2.0]   # window mode scores a 1 s and a 2 s window together (LOPO)
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10 / none / window 1+2 s
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+2 s
     figures:
-      take_accuracy: 0.9894
+      take_accuracy: 0.9787
       takes: 188
-      take_right: 186
-      take_accuracy_raw: 0.9894
+      take_right: 184
+      take_accuracy_raw: 0.9787
       worst_class: sneak2StepsLStart
-      window_accuracy: 0.8527
-      window_accuracy_thresholded: 0.842
+      window_accuracy: 0.8415
+      window_accuracy_thresholded: 0.8333
+      window_false_unknown: 0.0107
+      segment_accuracy: 0.8
+      segment_take_accuracy: 0.9309
+      segment_time_accuracy: 0.8062
+      segments: 200
+      true_boundaries: 164
+      boundary_error_median_s: 0.2
+      boundary_within_0.5s: 0.9257
+      continuous_false_unknown: 0.0117
+      continuous_false_label: 0.9333
+      continuous_accuracy: 0.9001
+      continuous_accuracy_thresholded: 0.8904
+      continuous_segment_accuracy: 0.9515
+      continuous_segments: 165
+      continuous_segment_take_accuracy: 0.9362
+      continuous_boundary_error_median_s: 0.05
+      switching_segment_accuracy: 0.9695
+      switching_segments: 164
+      switching_segment_take_accuracy: 0.9521
+      switching_boundary_error_median_s: 0.0333
+      false_unknown_takes: 0.0053
+      false_label_takes: 0.9202
+      false_label_window: 0.9615
+    nested:
+      take_accuracy: 0.984
+      takes: 188
+      take_right: 185
+      take_accuracy_raw: 0.984
+      worst_class: sneak2StepsLStart
+      window_accuracy: 0.8456
+      window_accuracy_thresholded: 0.8349
       window_false_unknown: 0.0133
-      segment_accuracy: 0.8116
+      segment_accuracy: 0.7971
       segment_take_accuracy: 0.9468
-      segment_time_accuracy: 0.7939
+      segment_time_accuracy: 0.8064
       segments: 207
       true_boundaries: 164
       boundary_error_median_s: 0.1667
-      boundary_within_0.5s: 0.8787
+      boundary_within_0.5s: 0.9509
       continuous_false_unknown: 0.0127
       continuous_false_label: 0.9338
-      continuous_accuracy: 0.8445
-      continuous_accuracy_thresholded: 0.8338
-      continuous_segment_accuracy: 0.8763
-      continuous_segments: 186
-      continuous_segment_take_accuracy: 0.9468
+      continuous_accuracy: 0.8797
+      continuous_accuracy_thresholded: 0.869
+      continuous_segment_accuracy: 0.9398
+      continuous_segments: 166
+      continuous_segment_take_accuracy: 0.9309
       continuous_boundary_error_median_s: 0.0333
-      switching_segment_accuracy: 0.9382
-      switching_segments: 178
-      switching_segment_take_accuracy: 0.9787
+      switching_segment_accuracy: 0.9422
+      switching_segments: 173
+      switching_segment_take_accuracy: 0.9628
       switching_boundary_error_median_s: 0.0333
       false_unknown_takes: 0.0106
-      false_label_takes: 0.9309
-      false_label_window: 0.9595
-    nested:
-      take_accuracy: 0.9894
-      takes: 188
-      take_right: 186
-      take_accuracy_raw: 0.9894
-      worst_class: sneak2StepsLStart
-      window_accuracy: 0.8542
-      window_accuracy_thresholded: 0.8456
-      window_false_unknown: 0.0117
-      segment_accuracy: 0.8146
-      segment_take_accuracy: 0.9415
-      segment_time_accuracy: 0.794
-      segments: 205
-      true_boundaries: 164
-      boundary_error_median_s: 0.1667
-      boundary_within_0.5s: 0.8525
-      continuous_false_unknown: 0.0127
-      continuous_false_label: 0.9338
-      continuous_accuracy: 0.8445
-      continuous_accuracy_thresholded: 0.8338
-      continuous_segment_accuracy: 0.8763
-      continuous_segments: 186
-      continuous_segment_take_accuracy: 0.9468
-      continuous_boundary_error_median_s: 0.0333
-      false_unknown_takes: 0.0106
-      false_label_takes: 0.9309
+      false_label_takes: 0.9255
       false_label_window: 0.9595
     candidates:
     - HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10
@@ -103,42 +108,62 @@ recognition:
     # end-state hazard (end_switch) and switch 1e-5; run at --windows 1+2 (the continuous_*
     # and switching_* figures above come from that run)
     segment_switching:
-      switching_segment_accuracy: 0.9382
-      switching_segments: 178
-      switching_segment_take_accuracy: 0.9787
+      switching_segment_accuracy: 0.9695
+      switching_segments: 164
+      switching_segment_take_accuracy: 0.9521
       switching_boundary_error_median_s: 0.0333
       parameters_by_fold:
         bd:
           switch: 0.0001
-          scale: 0.1
-          entry: start
-          end_switch: null
-        bk:
-          switch: 0.001
-          scale: 0.03
-          entry: start
-          end_switch: null
-        dg:
-          switch: 1.0e-05
-          scale: 0.03
-          entry: start
-          end_switch: null
-      continuous_by_fold:
-        bd:
-          switch: 1.0e-05
           scale: 0.03
           entry: start
           end_switch: 0.001
         bk:
           switch: 1.0e-05
-          scale: 0.1
-          entry: uniform
-          end_switch: null
+          scale: 0.03
+          entry: start
+          end_switch: 0.01
+        dg:
+          switch: 0.0001
+          scale: 0.03
+          entry: start
+          end_switch: 0.001
+      continuous_by_fold:
+        bd:
+          switch: 1.0e-05
+          scale: 0.03
+          entry: start
+          end_switch: 0.01
+        bk:
+          switch: 1.0e-05
+          scale: 0.03
+          entry: start
+          end_switch: 0.01
         dg:
           switch: 1.0e-05
           scale: 0.03
           entry: start
-          end_switch: null
+          end_switch: 0.001
+    # stage 3 (session 9): how EM starts. Random starts make the models a draw of the seed, so
+    # segments init (deterministic) was compared on the inner folds' figures (take + window
+    # accuracy, summed over the three folds' inner pairs) with random init's mean over seeds
+    # 0, 1, 2 (the rule fixed before seeds 1 and 2 ran); outer figures beside them
+    stage_3_init:
+      rule: segments if its inner sum >= the mean inner sum of random init over seeds 0-2
+      inner_sum:
+        random_seed_0: 5.288
+        random_seed_1: 5.209
+        random_seed_2: 5.240
+        random_mean: 5.246
+        segments: 5.267
+      outer:
+        random_seed_0: {takes: 186, window: 0.853, switching_segments: 0.938, continuous: 0.845, sneak: 8/9}
+        random_seed_1: {takes: 186, window: 0.854, switching_segments: 0.903, continuous: 0.835, sneak: 7/9}
+        random_seed_2: {takes: 184, window: 0.861, switching_segments: 0.959, continuous: 0.907, sneak: 6/9}
+        segments: {takes: 184, window: 0.841, switching_segments: 0.970, continuous: 0.900, sneak: 6/9}
+      command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 --cache --jobs 2; the
+        same without +seg at --seed 1 and --seed 2 (seed 0: session 8); nested above: each fold picks
+        between random (seed 0) and segments by its inner folds'
     # nested over both stages: each fold picks by its inner folds among the 17 settings at
     # window 1 s and the window candidates of HMM-20 and HMM-15 + velocity 4x0.2 + t10
     nested_both_stages:

@@ -4,17 +4,17 @@ format: fhmm_ros-motion-library
 schema_version: 1
 description: 'Default fhmm_ros library: one HMM (20 left-to-right states) per HDM05 class, all takes
   of actors bd, bk, dg at 30 Hz, 100 EM iterations, variance floor 0.03 rad^2, observing joint positions
-  and velocities (over 4 frames, x 0.2 s), recognition scoring each joint by a Student-t of 10 degrees
-  of freedom, seed 0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
+  and velocities (over 4 frames, x 0.2 s), EM started from equal runs of each take, recognition scoring
+  each joint by a Student-t of 10 degrees of freedom, seed 0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
 attribution: ATTRIBUTION.md
 recognition:
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -21.72522629359031, window: -28.890209586862266, continuous: -38.59358646409393}
+  threshold: {segment: -20.89668190014205, window: -28.93965201419952, continuous: -35.14883882361193}
   lag_s: 0.5
   continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
-  segment_switching: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.001}
+  segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.001}
   normaliser: none
   window_s: 1.0
   window_scales: [1.0, 2.0]
@@ -23,26 +23,27 @@ recognition:
     scores of the folds trained on all but one performer
   train_arguments: [--model, hmm, --states, '20', --iterations, '100', --seed, '0', --topology, left-to-right,
     --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2', --emission-dof,
-    '10']
+    '10', --init, segments]
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10 / none / window 1+2 s
-    figures: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8527, window_accuracy_thresholded: 0.842, window_false_unknown: 0.0133, segment_accuracy: 0.8116,
-      segment_take_accuracy: 0.9468, segment_time_accuracy: 0.7939, segments: 207, true_boundaries: 164,
-      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8787, continuous_false_unknown: 0.0127,
-      continuous_false_label: 0.9338, continuous_accuracy: 0.8445, continuous_accuracy_thresholded: 0.8338,
-      continuous_segment_accuracy: 0.8763, continuous_segments: 186, continuous_segment_take_accuracy: 0.9468,
-      continuous_boundary_error_median_s: 0.0333, switching_segment_accuracy: 0.9382, switching_segments: 178,
-      switching_segment_take_accuracy: 0.9787, switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0106,
-      false_label_takes: 0.9309, false_label_window: 0.9595}
-    nested: {take_accuracy: 0.9894, takes: 188, take_right: 186, take_accuracy_raw: 0.9894, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8542, window_accuracy_thresholded: 0.8456, window_false_unknown: 0.0117, segment_accuracy: 0.8146,
-      segment_take_accuracy: 0.9415, segment_time_accuracy: 0.794, segments: 205, true_boundaries: 164,
-      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.8525, continuous_false_unknown: 0.0127,
-      continuous_false_label: 0.9338, continuous_accuracy: 0.8445, continuous_accuracy_thresholded: 0.8338,
-      continuous_segment_accuracy: 0.8763, continuous_segments: 186, continuous_segment_take_accuracy: 0.9468,
-      continuous_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0106, false_label_takes: 0.9309,
-      false_label_window: 0.9595}
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+2 s
+    figures: {take_accuracy: 0.9787, takes: 188, take_right: 184, take_accuracy_raw: 0.9787, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.8415, window_accuracy_thresholded: 0.8333, window_false_unknown: 0.0107, segment_accuracy: 0.8,
+      segment_take_accuracy: 0.9309, segment_time_accuracy: 0.8062, segments: 200, true_boundaries: 164,
+      boundary_error_median_s: 0.2, boundary_within_0.5s: 0.9257, continuous_false_unknown: 0.0117, continuous_false_label: 0.9333,
+      continuous_accuracy: 0.9001, continuous_accuracy_thresholded: 0.8904, continuous_segment_accuracy: 0.9515,
+      continuous_segments: 165, continuous_segment_take_accuracy: 0.9362, continuous_boundary_error_median_s: 0.05,
+      switching_segment_accuracy: 0.9695, switching_segments: 164, switching_segment_take_accuracy: 0.9521,
+      switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0053, false_label_takes: 0.9202,
+      false_label_window: 0.9615}
+    nested: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.8456, window_accuracy_thresholded: 0.8349, window_false_unknown: 0.0133, segment_accuracy: 0.7971,
+      segment_take_accuracy: 0.9468, segment_time_accuracy: 0.8064, segments: 207, true_boundaries: 164,
+      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.9509, continuous_false_unknown: 0.0127,
+      continuous_false_label: 0.9338, continuous_accuracy: 0.8797, continuous_accuracy_thresholded: 0.869,
+      continuous_segment_accuracy: 0.9398, continuous_segments: 166, continuous_segment_take_accuracy: 0.9309,
+      continuous_boundary_error_median_s: 0.0333, switching_segment_accuracy: 0.9422, switching_segments: 173,
+      switching_segment_take_accuracy: 0.9628, switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0106,
+      false_label_takes: 0.9255, false_label_window: 0.9595}
     candidates: ['HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10']
     windows: [1.0, 1+2, 1+1.5+3, 1+4, 1+2+4]
     iterations: 100
@@ -51,18 +52,30 @@ recognition:
       added (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
       at window 1, session 5)'
     segment_switching:
-      switching_segment_accuracy: 0.9382
-      switching_segments: 178
-      switching_segment_take_accuracy: 0.9787
+      switching_segment_accuracy: 0.9695
+      switching_segments: 164
+      switching_segment_take_accuracy: 0.9521
       switching_boundary_error_median_s: 0.0333
       parameters_by_fold:
-        bd: {switch: 0.0001, scale: 0.1, entry: start, end_switch: null}
-        bk: {switch: 0.001, scale: 0.03, entry: start, end_switch: null}
-        dg: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: null}
+        bd: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.001}
+        bk: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
+        dg: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.001}
       continuous_by_fold:
-        bd: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.001}
-        bk: {switch: 1.0e-05, scale: 0.1, entry: uniform, end_switch: null}
-        dg: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: null}
+        bd: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
+        bk: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
+        dg: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.001}
+    stage_3_init:
+      rule: segments if its inner sum >= the mean inner sum of random init over seeds 0-2
+      inner_sum: {random_seed_0: 5.288, random_seed_1: 5.209, random_seed_2: 5.24, random_mean: 5.246,
+        segments: 5.267}
+      outer:
+        random_seed_0: {takes: 186, window: 0.853, switching_segments: 0.938, continuous: 0.845, sneak: 8/9}
+        random_seed_1: {takes: 186, window: 0.854, switching_segments: 0.903, continuous: 0.835, sneak: 7/9}
+        random_seed_2: {takes: 184, window: 0.861, switching_segments: 0.959, continuous: 0.907, sneak: 6/9}
+        segments: {takes: 184, window: 0.841, switching_segments: 0.97, continuous: 0.9, sneak: 6/9}
+      command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 --cache --jobs 2; the
+        same without +seg at --seed 1 and --seed 2 (seed 0: session 8); nested above: each fold picks
+        between random (seed 0) and segments by its inner folds'
     nested_both_stages: {take_accuracy: 0.984, take_right: 185, worst_class: sneak2StepsLStart, window_accuracy: 0.8445,
       segment_accuracy: 0.8141, segment_take_accuracy: 0.9202, continuous_accuracy: 0.841, continuous_segment_accuracy: 0.8541}
     stage_1:
@@ -81,7 +94,7 @@ recognition:
 models:
 - label: depositFloorR
   file: depositFloorR.npz
-  sha256: 5a7e0effd13d5866a5b3a57c186fed53ad92dcc1962d405921c2244f713b9b41
+  sha256: 4fe33fb3703ea300080370b8382a3dc496e33315cca2997a5a71618e831537ba
   type: hmm
   chains: 1
   states: 20
@@ -109,20 +122,20 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 30140.321793960327
-    final_log_likelihood_per_frame: 18.825934911905264
+    init: segments
+    final_log_likelihood: 30610.39354973549
+    final_log_likelihood_per_frame: 19.11954625217707
     durations: {mean_frames: 88.94444444444444, std_frames: 14.99063493660189, min_frames: 64.0, max_frames: 116.0,
       mean_s: 2.964814814814815, std_s: 0.499687831220063, min_s: 2.1333333333333333, max_s: 3.8666666666666667,
       n_takes: 18}
     end_states:
-    - [15, 0.164998]
-    - [16, 0.279451]
-    - [17, 0.108682]
-    - [18, 0.279997]
-    - [19, 0.166872]
+    - [16, 0.114378]
+    - [17, 0.218941]
+    - [18, 0.333347]
+    - [19, 0.333334]
 - label: elbowToKnee1RepsLelbowStart
   file: elbowToKnee1RepsLelbowStart.npz
-  sha256: 82b1d0f96c66a57255c5d4e7e35843e3ebdef1114509612965125b0c98896687
+  sha256: e6953fa3c4ec5f0dcf375a1b759d6d4cc08d7c4b82358d2f223e1c6bd4e1b37d
   type: hmm
   chains: 1
   states: 20
@@ -153,18 +166,20 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 11178.883734082146
-    final_log_likelihood_per_frame: 16.5123836544788
+    init: segments
+    final_log_likelihood: 12394.106750670806
+    final_log_likelihood_per_frame: 18.307395495820984
     durations: {mean_frames: 37.611111111111114, std_frames: 7.910182529772684, min_frames: 25.0, max_frames: 49.0,
       mean_s: 1.2537037037037038, std_s: 0.2636727509924228, min_s: 0.8333333333333334, max_s: 1.6333333333333333,
       n_takes: 18}
     end_states:
-    - [12, 0.333333]
-    - [13, 0.610966]
-    - [14, 0.055701]
+    - [16, 0.111075]
+    - [17, 0.27795]
+    - [18, 0.222259]
+    - [19, 0.388716]
 - label: grabHighR
   file: grabHighR.npz
-  sha256: 398c4c4fe3a8fb7ed291529c25aca4683484516941baeeea6ff4837d4c14081f
+  sha256: f897992bdff6544d8dd189f4a713b65f6aad97da5954d33baa1c6cd5ade730c7
   type: hmm
   chains: 1
   states: 20
@@ -191,24 +206,20 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 21737.939933781945
-    final_log_likelihood_per_frame: 22.249682634372512
+    init: segments
+    final_log_likelihood: 22840.887448761947
+    final_log_likelihood_per_frame: 23.378595136910896
     durations: {mean_frames: 61.0625, std_frames: 9.343906771260082, min_frames: 43.0, max_frames: 85.0,
       mean_s: 2.035416666666667, std_s: 0.31146355904200274, min_s: 1.4333333333333333, max_s: 2.8333333333333335,
       n_takes: 16}
     end_states:
-    - [5, 0.125]
-    - [9, 0.060563]
-    - [10, 0.062492]
-    - [11, 0.189443]
-    - [12, 0.187502]
-    - [14, 0.0625]
     - [16, 0.0625]
-    - [18, 0.124786]
-    - [19, 0.125214]
+    - [17, 0.187487]
+    - [18, 0.499987]
+    - [19, 0.250026]
 - label: hopBothLegs1hops
   file: hopBothLegs1hops.npz
-  sha256: 14b4b206779f682cd4814269125b35b0ff6ddcd04b439a248bccc3b4efe22004
+  sha256: a571f7aedb44a1c641e6b62ab7233ae65159b7ff81137f6e3a3f202e36e70618
   type: hmm
   chains: 1
   states: 20
@@ -241,22 +252,20 @@ models:
     skipped_short_takes: [HDM_bd_hopBothLegs1hops_005_120.amc, HDM_bk_hopBothLegs1hops_020_120.amc, HDM_dg_hopBothLegs1hops_026_120.amc,
       HDM_dg_hopBothLegs1hops_029_120.amc]
     min_covar: 0.03
-    final_log_likelihood: 5434.355745777252
-    final_log_likelihood_per_frame: 8.221415651705374
+    init: segments
+    final_log_likelihood: 6521.428094376046
+    final_log_likelihood_per_frame: 9.866003168496288
     durations: {mean_frames: 25.423076923076923, std_frames: 4.970474957363244, min_frames: 20.0, max_frames: 38.0,
       mean_s: 0.8474358974358974, std_s: 0.1656824985787748, min_s: 0.6666666666666666, max_s: 1.2666666666666666,
       n_takes: 26}
     end_states:
-    - [3, 0.038462]
-    - [13, 0.038462]
-    - [14, 0.500001]
     - [16, 0.038462]
-    - [17, 0.307691]
-    - [18, 0.038462]
-    - [19, 0.038462]
+    - [17, 0.461529]
+    - [18, 0.115385]
+    - [19, 0.384625]
 - label: jogLeftCircle4StepsRstart
   file: jogLeftCircle4StepsRstart.npz
-  sha256: 3a73661d2082fc5aa5bc868b4ea625e2373adde20ee921a09c12b325aa94031a
+  sha256: 9115729e29ca6bfea5ecca1e652bd64d6f9c4e8a190c9c06824c0cae9a009250
   type: hmm
   chains: 1
   states: 20
@@ -282,8 +291,9 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 10828.099939463104
-    final_log_likelihood_per_frame: 17.324959903140964
+    init: segments
+    final_log_likelihood: 11494.007867160839
+    final_log_likelihood_per_frame: 18.39041258745734
     durations: {mean_frames: 62.5, std_frames: 7.736278174936576, min_frames: 50.0, max_frames: 76.0,
       mean_s: 2.0833333333333335, std_s: 0.25787593916455254, min_s: 1.6666666666666667, max_s: 2.533333333333333,
       n_takes: 10}
@@ -291,7 +301,7 @@ models:
     - [19, 1.0]
 - label: kickLFront1Reps
   file: kickLFront1Reps.npz
-  sha256: 1ef0e7a7ed2d84d035ef405552fa3e717e9aceeef362d1f3cb285f0b6c1f59e1
+  sha256: 1dc89e52fe6ab616bcde47c3d97270e866c791251cedbc2a36c003d72f9622ed
   type: hmm
   chains: 1
   states: 20
@@ -319,21 +329,20 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 7230.483580372227
-    final_log_likelihood_per_frame: 7.355527548700129
+    init: segments
+    final_log_likelihood: 8882.16026962814
+    final_log_likelihood_per_frame: 9.035768331259552
     durations: {mean_frames: 54.611111111111114, std_frames: 12.702313388989376, min_frames: 33.0, max_frames: 90.0,
       mean_s: 1.8203703703703704, std_s: 0.42341044629964586, min_s: 1.1, max_s: 3.0, n_takes: 18}
     end_states:
-    - [9, 0.055556]
-    - [10, 0.111111]
-    - [14, 0.055556]
-    - [16, 0.11051]
-    - [17, 0.222824]
-    - [18, 0.333333]
-    - [19, 0.111111]
+    - [14, 0.111151]
+    - [16, 0.111111]
+    - [17, 0.333333]
+    - [18, 0.111111]
+    - [19, 0.333293]
 - label: lieDownFloor
   file: lieDownFloor.npz
-  sha256: 287a170e7be67e61c35cef6f8141f3a3cc44397cc82a3ebca9c51670bb916ff2
+  sha256: ec23894fe85cceb95fec7bef535eb8545a74e9ff7c0bfe8579822057822eb6dd
   type: hmm
   chains: 1
   states: 20
@@ -360,19 +369,20 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 35170.5392824186
-    final_log_likelihood_per_frame: 14.244851876232724
+    init: segments
+    final_log_likelihood: 36384.08387865501
+    final_log_likelihood_per_frame: 14.736364470901178
     durations: {mean_frames: 176.35714285714286, std_frames: 36.22668145137768, min_frames: 116.0, max_frames: 226.0,
       mean_s: 5.878571428571429, std_s: 1.207556048379256, min_s: 3.8666666666666667, max_s: 7.533333333333333,
       n_takes: 14}
     end_states:
-    - [14, 0.071428]
-    - [17, 0.285714]
-    - [18, 0.285714]
-    - [19, 0.357143]
+    - [13, 0.071428]
+    - [16, 0.285714]
+    - [18, 0.357143]
+    - [19, 0.285714]
 - label: rotateArmsBothBackward1Reps
   file: rotateArmsBothBackward1Reps.npz
-  sha256: 686766c53637a6a0d64f4bb4fbce122f8063b09c1f663a52422aabf6ffaacdc8
+  sha256: 9d85a09eee924777b7bb65102c8ffd1e1a6fea6274739781ab25210b60028830
   type: hmm
   chains: 1
   states: 20
@@ -399,18 +409,18 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 5050.665979865443
-    final_log_likelihood_per_frame: 19.131310529793343
+    init: segments
+    final_log_likelihood: 5898.275468045333
+    final_log_likelihood_per_frame: 22.341952530474746
     durations: {mean_frames: 26.4, std_frames: 4.882622246293481, min_frames: 22.0, max_frames: 36.0,
       mean_s: 0.88, std_s: 0.16275407487644938, min_s: 0.7333333333333333, max_s: 1.2, n_takes: 10}
     end_states:
-    - [6, 0.2]
-    - [12, 0.4]
-    - [13, 0.099725]
-    - [14, 0.300275]
+    - [17, 0.100009]
+    - [18, 0.599991]
+    - [19, 0.3]
 - label: sneak2StepsLStart
   file: sneak2StepsLStart.npz
-  sha256: 6ba39a8155ffd7b9e17d5652480799820a336bf5e53207d18a0d3eb5342cbc20
+  sha256: 8c345fb7fdbd2c54e0d1ae157691165341e3c033780abfdfb1d3c435b1225ae4
   type: hmm
   chains: 1
   states: 20
@@ -435,19 +445,17 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 14314.535707524114
-    final_log_likelihood_per_frame: 25.025412076091108
+    init: segments
+    final_log_likelihood: 14679.940433707166
+    final_log_likelihood_per_frame: 25.664231527460082
     durations: {mean_frames: 63.55555555555556, std_frames: 7.7618885318102135, min_frames: 54.0, max_frames: 77.0,
       mean_s: 2.1185185185185187, std_s: 0.25872961772700714, min_s: 1.8, max_s: 2.566666666666667, n_takes: 9}
     end_states:
-    - [10, 0.111111]
-    - [12, 0.444442]
-    - [13, 0.111114]
-    - [14, 0.111111]
-    - [19, 0.222222]
+    - [18, 0.555556]
+    - [19, 0.444444]
 - label: squat1Reps
   file: squat1Reps.npz
-  sha256: 907b9ba7829299ae5a33f930205806eab5538d912d7ed3494203397e0ce31866
+  sha256: a697dedcd1fd20387b919be3454c0269cb83236869fa096dae80e4be3f9ae30a
   type: hmm
   chains: 1
   states: 20
@@ -479,17 +487,18 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 29422.601846185204
-    final_log_likelihood_per_frame: 18.97008500721161
+    init: segments
+    final_log_likelihood: 32127.946619510814
+    final_log_likelihood_per_frame: 20.714343403939917
     durations: {mean_frames: 43.083333333333336, std_frames: 4.757304325397361, min_frames: 34.0, max_frames: 54.0,
       mean_s: 1.4361111111111111, std_s: 0.1585768108465787, min_s: 1.1333333333333333, max_s: 1.8, n_takes: 36}
     end_states:
-    - [9, 0.333333]
-    - [11, 0.333333]
-    - [19, 0.333333]
+    - [17, 0.32248]
+    - [18, 0.333333]
+    - [19, 0.344187]
 - label: throwBasketball
   file: throwBasketball.npz
-  sha256: de3e35c0a152d6f50547f452b69fe8cf2caf8b42e547b372cdbea7cf013564dc
+  sha256: 100fd89bbe65dd10d0bf9ce4fe1cb3740144ba75170cec0728b83c78b1bdba25
   type: hmm
   chains: 1
   states: 20
@@ -514,13 +523,13 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
-    final_log_likelihood: 12184.446110086947
-    final_log_likelihood_per_frame: 14.87722357763974
+    init: segments
+    final_log_likelihood: 13801.958764812542
+    final_log_likelihood_per_frame: 16.85220850404462
     durations: {mean_frames: 91.0, std_frames: 18.55322673343433, min_frames: 71.0, max_frames: 121.0,
       mean_s: 3.033333333333333, std_s: 0.6184408911144776, min_s: 2.3666666666666667, max_s: 4.033333333333333,
       n_takes: 9}
     end_states:
-    - [11, 0.110272]
-    - [12, 0.221963]
-    - [13, 0.22332]
-    - [19, 0.444444]
+    - [15, 0.111111]
+    - [18, 0.333333]
+    - [19, 0.555556]
