@@ -80,12 +80,14 @@ def parser():
                    '(default: Gaussian; the default library uses 10)')
     p.add_argument('--init', choices=('random', 'segments'), default=None,
                    help="how EM starts an HMM: random (the paper's; default) or segments "
-                   '(each take cut into equal runs, one per state, in order)')
+                   '(each take cut into equal runs, one per state, in order; the model does '
+                   'not depend on the seed; the default library uses it)')
     p.add_argument('--recentre-by', metavar='REGEX',
                    help="move each performer's takes onto one neutral pose before training "
                    "(the median of their take starts onto the performers' mean); performers "
                    "are named by the regex's first group in the take name, e.g. "
-                   "'HDM_([A-Za-z0-9]+)_' (the default library does; see docs/training.md)")
+                   "'HDM_([A-Za-z0-9]+)_' for HDM05 (tried there and not kept: see "
+                   'docs/training.md)')
     add_runner_arguments(p)
     g = p.add_argument_group('model selection and hybrid libraries (fhmm_ros.training)')
     g.add_argument('--select', choices=('bic', 'heldout'),
