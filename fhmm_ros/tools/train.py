@@ -19,6 +19,7 @@ import pathlib
 import sys
 
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.hmm import GaussianHMM
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.tools import adapt
 from fhmm_ros.tools._args import add_runner_arguments, exemplars_arg, positive_int, runner_of
@@ -78,7 +79,7 @@ def parser():
                    'degrees of freedom (fitted mean, variance as scale; robust to a joint a '
                    'new performer holds differently) instead of the Gaussian EM fits '
                    '(default: Gaussian; the default library uses 10)')
-    p.add_argument('--init', choices=('random', 'segments'), default=None,
+    p.add_argument('--init', choices=GaussianHMM.INITS, default=None,
                    help="how EM starts an HMM: random (the paper's; default) or segments "
                    '(each take cut into equal runs, one per state, in order; the model does '
                    'not depend on the seed; the default library uses it)')

@@ -12,6 +12,7 @@ import pathlib
 
 from fhmm_ros.core.durations import generation_stats
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.hmm import GaussianHMM
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.library.storage import MAX_CHAIN_STATES, MAX_JOINT_STATES
@@ -140,8 +141,8 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     init: how EM starts an HMM (None or 'random': the paper's random start; 'segments': from
     equal runs of each take, core.hmm.GaussianHMM; recorded per model when set).
     """
-    if init not in (None, 'random', 'segments'):
-        raise TrainingError(f"init must be 'random' or 'segments', got {init!r}")
+    if init is not None and init not in GaussianHMM.INITS:
+        raise TrainingError(f'init must be one of {GaussianHMM.INITS}, got {init!r}')
     if init == 'segments' and kind != 'hmm':
         raise TrainingError("init 'segments' starts an HMM; an FHMM starts at random")
     features = features or FeatureMap()
