@@ -46,6 +46,19 @@ def brute_score(model, X, emission):
     return logsumexp(total)
 
 
+def test_live_frame_densities_match_the_batch_ones_for_any_joint_count():
+    rng = np.random.default_rng(4)
+    emission = Emission(10.0)
+    for D in (1, 7, 8, 13, 40):
+        means, covars = rng.normal(size=(5, D)), rng.uniform(.03, 2, (5, D))
+        terms = emission.terms(means, covars)
+        for y in (rng.normal(size=D), np.full(D, 1e25), np.r_[1e140, np.zeros(D - 1)]):
+            live = emission.frame_log_densities(y, terms)
+            assert np.isfinite(live).all()
+            np.testing.assert_allclose(live, emission.log_densities(y[None], means, covars)[0],
+                                       rtol=1e-12)
+
+
 def test_student_densities_are_scipys_per_joint_t_summed():
     rng = np.random.default_rng(1)
     X, means, covars = rng.normal(size=(7, 4)), rng.normal(size=(3, 4)), rng.uniform(.1, 2, (3, 4))

@@ -27,6 +27,7 @@ import numpy as np
 
 RECORD = 'emission'      # the key of a model entry's emission in a library index
 CHUNK = 4096             # frames per block of densities when scoring a long sequence
+PRODUCT = 8              # joints per product in the live path (frame_log_densities)
 
 
 @dataclass(frozen=True)
@@ -95,13 +96,29 @@ class Emission:
         return const - 0.5 * (self.dof + 1) * np.log1p(z2).sum(-1)
 
     def frame_log_densities(self, y, terms):
-        """Return the Student-t's (K,) log-densities of one frame y (D,): the live path."""
+        """
+        Return the Student-t's (K,) log-densities of one frame y (D,): the live path.
+
+        The sum over joints of log(1 + z) is taken as the log of products of PRODUCT joints'
+        factors (one log per PRODUCT joints instead of one per joint: the log is most of the
+        cost). Each factor is >= 1, so a product cannot underflow; a frame far enough off for a
+        product to overflow (joints some 1e19 scales off) is summed joint by joint instead.
+        """
         means, scaled, const = terms
         z = np.subtract(y, means)
         z *= z
         z *= scaled
-        np.log1p(z, out=z)
-        return const - (0.5 * (self.dof + 1)) * z.sum(axis=1)
+        z += 1.0
+        K, D = z.shape
+        whole = D - D % PRODUCT
+        logs = np.log(np.multiply.reduce(z[:, :whole].reshape(K, whole // PRODUCT, PRODUCT),
+                                         axis=2))
+        total = logs.sum(axis=1)
+        if whole < D:
+            total += np.log(np.multiply.reduce(z[:, whole:], axis=1))
+        if not np.isfinite(total).all():   # an overflowing product (or a NaN frame)
+            total = np.log(z).sum(axis=1)
+        return const - (0.5 * (self.dof + 1)) * total
 
     def score(self, model, X):
         """Return log P(X | model) of one (T, D) sequence with frames scored this way."""
