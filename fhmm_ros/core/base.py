@@ -171,12 +171,17 @@ class BaseChainModel:
         ConvergenceMonitor (its history so far), e.g. to report progress.
         """
         check_topology(self.topology)
-        if not self.min_covar > 0:
-            raise ValueError(f'min_covar must be positive, got {self.min_covar}')
+        floor = np.asarray(self.min_covar, dtype=float)
+        if floor.ndim > 1 or floor.size == 0 or not np.all(floor > 0):
+            raise ValueError(f'min_covar must be positive: a number, or one per feature, '
+                             f'got {self.min_covar}')
         if int(self.n_iter) < 0:
             raise ValueError(f'n_iter must be >= 0, got {self.n_iter}')
         sequences = _checks.as_sequences(sequences, min_frames=self._min_frames())
         n_features = {X.shape[1] for X in sequences}
+        if floor.ndim == 1 and n_features != {floor.size}:
+            raise ValueError(f'min_covar has {floor.size} floors, the data {sorted(n_features)} '
+                             'features')
         rng = check_random_state(self.random_state)
         self._reset_fit_state()
         self._init_params(sequences, rng)

@@ -95,6 +95,7 @@ class Settings:
     states_per_s: float = None     # long motions get more states (build.states_of; None: not)
     recentre: bool = False         # performers moved onto one neutral pose (training.recentre)
     init: str = 'random'           # how EM starts an HMM: 'random' or 'segments' (core.hmm)
+    floor_relative: float = None   # floors per feature: this x its variance, >= min_covar
 
     @property
     def emission(self):
@@ -112,6 +113,8 @@ class Settings:
         shape = f'FHMM {self.chains}x{self.states}' if self.kind == 'fhmm' else \
             f'HMM-{self.states}'
         name = f'{shape} floor {self.min_covar:g}'
+        if self.floor_relative is not None:
+            name += f' or {self.floor_relative:g} x variance'
         if self.velocity_span:
             name += f' + velocity {self.velocity_span}x{self.velocity_weight:g}'
         if self.states_per_s is not None:
@@ -137,6 +140,8 @@ class Settings:
             del out['recentre']
         if self.init == 'random':
             del out['init']
+        if self.floor_relative is None:
+            del out['floor_relative']
         return out
 
     def training_record(self):
@@ -161,6 +166,8 @@ class Settings:
             args += ['--recentre-by', PERFORMER.pattern]
         if self.init != 'random':
             args += ['--init', self.init]
+        if self.floor_relative is not None:
+            args += ['--min-covar-relative', f'{self.floor_relative:g}']
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
@@ -168,28 +175,34 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1', optionally +v4[x0.1], +t5, +d7, +r, +seg.
+    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', optionally +v4[x0.1], +t5, +d7, +r, +seg.
 
-    Iterations and seed come from the caller; +vSPAN[xWEIGHT] adds the joint velocities over
-    SPAN frames, times WEIGHT seconds (default 0.1), to what the models observe; +tDOF scores
-    recognition's frames by a Student-t of DOF degrees of freedom (fhmm_ros.core.scoring);
-    +dRATE gives a class at least RATE states per second of its median take (the states are
-    then a minimum: fhmm_ros.training.build.states_of); +r moves each training performer onto
-    one neutral pose before training (fhmm_ros.training.recentre); +seg starts EM from equal
-    runs of each take instead of at random (GaussianHMM init 'segments').
+    Iterations and seed come from the caller; @FLOORrFRACTION floors each feature's variance
+    at FRACTION x its variance over the training frames, never below FLOOR (a tiny FLOOR, e.g.
+    1e-6: the relative floor alone; fhmm_ros.training.fit.relative_floor); +vSPAN[xWEIGHT]
+    adds the joint velocities over SPAN frames, times WEIGHT seconds (default 0.1), to what
+    the models observe; +tDOF scores recognition's frames by a Student-t of DOF degrees of
+    freedom (fhmm_ros.core.scoring); +dRATE gives a class at least RATE states per second of
+    its median take (the states are then a minimum: fhmm_ros.training.build.states_of); +r
+    moves each training performer onto one neutral pose before training
+    (fhmm_ros.training.recentre); +seg starts EM from equal runs of each take instead of at
+    random (GaussianHMM init 'segments').
     """
-    match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)'
+    match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)(?:r([0-9.eE-]+))?'
                          r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
                          r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?',
                          text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
-    kind, chains, states, floor, span, weight, dof, per_s, recentre, seg = match.groups()
+    kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg = \
+        match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
            'min_covar': float(floor)}
+    if relative is not None:
+        out['floor_relative'] = float(relative)
     if span is not None:
         out['velocity_span'] = int(span)
         out['velocity_weight'] = float(weight) if weight is not None else 0.1
@@ -257,6 +270,7 @@ def train_models(takes, settings, out, jobs=1):
         features=settings.features, states_per_s=settings.states_per_s, progress=False,
         recentre_by=PERFORMER.pattern if settings.recentre else None,
         init=None if settings.init == 'random' else settings.init,
+        min_covar_relative=settings.floor_relative,
         data_name='HDM05 (LOPO fold)',
         description=f'LOPO fold library: {settings.name}, performers '
         f'{", ".join(performers(takes))}')

@@ -69,6 +69,10 @@ def parser():
     p.add_argument('--min-covar', type=float, default=None, metavar='VAR',
                    help="variance floor of every joint in rad^2 (default: the core's 1e-3); "
                    'see docs/hybrid.md for its effect on unseen performers')
+    p.add_argument('--min-covar-relative', type=float, default=None, metavar='FRACTION',
+                   help="floor each observed feature's variance at FRACTION x its variance "
+                   "over all the library's training frames (the same floors for every "
+                   'class; --min-covar, if given, bounds them below); see docs/training.md')
     p.add_argument('--velocity-span', type=int, default=0, metavar='FRAMES',
                    help='also observe each joint velocity, a causal difference over FRAMES '
                    'frames (default 0: positions only; the default library uses 4)')
@@ -149,7 +153,8 @@ def _train(args, runner):
     return build.train_library(data, args.out, kind=args.model, chains=args.chains,
                                states=args.states, topology=args.topology,
                                states_per_s=args.states_per_second,
-                               recentre_by=args.recentre_by, init=args.init, **common)
+                               recentre_by=args.recentre_by, init=args.init,
+                               min_covar_relative=args.min_covar_relative, **common)
 
 
 def main(argv=None):
@@ -160,6 +165,9 @@ def main(argv=None):
             parser().error('--add needs --models DIR, --bag PATH and --label NAME')
         if args.recentre_by:
             parser().error('--recentre-by trains a whole library; --add does not recentre')
+        if args.min_covar_relative is not None:
+            parser().error('--min-covar-relative trains a whole library; --add trains with '
+                           'the floors the library records')
         return adapt.run(args.models, args.bag, args.label, iterations=args.iterations,
                          tol=args.tol, seed=args.seed, distance_samples=args.distance_samples,
                          licence=args.licence, short_takes=args.short_takes, quiet=args.quiet)
@@ -172,6 +180,9 @@ def main(argv=None):
                        'choose their own shapes')
     if args.init is not None and (args.select or args.hybrid or args.model != 'hmm'):
         parser().error('--init starts a plain HMM library (--model hmm, not --select or '
+                       '--hybrid)')
+    if args.min_covar_relative is not None and (args.select or args.hybrid):
+        parser().error('--min-covar-relative floors a plain library (not --select or '
                        '--hybrid)')
     if args.recentre_by and (args.select or args.hybrid):
         parser().error('--recentre-by trains a plain library (not --select or --hybrid)')

@@ -20,7 +20,7 @@ from fhmm_ros.training import hybrid, recentre
 from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
                                     TrainingError)
 from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse_specs,
-                                   with_floor)
+                                   relative_floor, with_floor)
 from fhmm_ros.training.jobs import runner_of, Task
 from fhmm_ros.training.selection import select_orders
 import numpy as np
@@ -86,7 +86,8 @@ def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=
         attribution=attribution, progress=progress, description=description,
         short_takes=s['short_takes'], min_covar=s.get('min_covar'),
         features=features_of(s), emission=emission_of(s), states_per_s=s.get('states_per_s'),
-        recentre_by=s.get('recentre_by'), init=s.get('init'))
+        recentre_by=s.get('recentre_by'), init=s.get('init'),
+        min_covar_relative=s.get('min_covar_relative'))
 
 
 def emission_of(settings):
@@ -125,7 +126,8 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
                   iterations=100, tol=None, seed=0, jobs=1, exemplars='all', data_name=None,
                   licence='unspecified', attribution=None, progress=True, description=None,
                   short_takes='error', min_covar=None, features=None,
-                  emission=None, states_per_s=None, recentre_by=None, init=None):
+                  emission=None, states_per_s=None, recentre_by=None, init=None,
+                  min_covar_relative=None):
     """
     Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
 
@@ -139,7 +141,10 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     recentre_by: a regex grouping the takes by performer, whose groups are moved onto one
     neutral pose first (fhmm_ros.training.recentre; recorded in the index as 'recentred');
     init: how EM starts an HMM (None or 'random': the paper's random start; 'segments': from
-    equal runs of each take, core.hmm.GaussianHMM; recorded per model when set).
+    equal runs of each take, core.hmm.GaussianHMM; recorded per model when set);
+    min_covar_relative: a floor per observed feature, this fraction of its variance over all
+    the library's training frames (fit.relative_floor; min_covar, if given, bounds it below);
+    each model's provenance then records the floors as its 'min_covar' list.
     """
     if init is not None and init not in GaussianHMM.INITS:
         raise TrainingError(f'init must be one of {GaussianHMM.INITS}, got {init!r}')
@@ -177,11 +182,16 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     if len(rates) != 1:
         raise TrainingError(f'takes come at different rates {sorted(rates)}')
     rate = rates.pop()
+    sequences = sequences_of(chosen, features)
+    if min_covar_relative is not None:
+        floor = relative_floor([X for seqs in sequences.values() for X in seqs],
+                               min_covar_relative, min_covar)
+        specs = {label: {**spec, 'min_covar': floor} for label, spec in specs.items()}
     tasks = [Task((label,), fit_task, {'spec': specs[label], 'sequences': seqs,
                                        'iterations': int(iterations), 'tol': tol,
                                        'seed': int(seed)},
                   steps=int(iterations), size=sum(len(X) for X in seqs))
-             for label, seqs in sequences_of(chosen, features).items()]
+             for label, seqs in sequences.items()]
     results = runner_of(jobs, progress=progress).run(tasks, 'train')
     models = []
     for label, items in chosen.items():
@@ -190,7 +200,10 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
                                    data_name, skipped[label])
         if result['errors']:
             provenance['fit_errors'] = result['errors']
-        if min_covar is not None:
+        if min_covar_relative is not None:
+            provenance['min_covar'] = list(specs[label]['min_covar'])
+            provenance['min_covar_relative'] = float(min_covar_relative)
+        elif min_covar is not None:
             provenance['min_covar'] = float(min_covar)
         if states_per_s is not None:
             provenance['states_per_s'] = float(states_per_s)

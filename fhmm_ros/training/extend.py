@@ -30,7 +30,8 @@ class Addition:
     neighbours: dict           # label -> updated 'hybrid' provenance of affected classes
     provenance: dict           # the new model's 'hybrid' provenance (hybrid libraries)
     space_model: object = None  # the class's HMM for the distance space (hybrid libraries)
-    min_covar: float = None    # the variance floor it was trained with (None: the core's)
+    min_covar: object = None   # the variance floor it was trained with: a number, one per
+    #                            feature (a list), or None (the core's)
 
 
 def mean_length(m):
@@ -51,10 +52,20 @@ def shared_spec(lib):
     candidate = {'family': kind, 'n_states': states, 'topology': topology}
     if kind == 'fhmm':
         candidate['n_chains'] = chains
-    floors = {(m.provenance or {}).get('min_covar') for m in lib}
+    floors = {floor_key((m.provenance or {}).get('min_covar')) for m in lib}
     if len(floors) == 1 and None not in floors:
-        candidate['min_covar'] = float(floors.pop())
+        floor = floors.pop()
+        candidate['min_covar'] = list(floor) if isinstance(floor, tuple) else floor
     return candidate
+
+
+def floor_key(floor):
+    """Return a provenance 'min_covar' (a number, one per feature, or None) as a set key."""
+    if floor is None:
+        return None
+    if isinstance(floor, (list, tuple)):
+        return tuple(float(v) for v in floor)
+    return float(floor)
 
 
 def add_class(lib, label, sequences, iterations=100, tol=None, seed=0, distance_samples=10,
@@ -195,7 +206,8 @@ def add_to_library(path, items, label, iterations=100, tol=None, seed=0, distanc
                                seed, 'all', data_name, skipped, trainer='fhmm_ros.tools.adapt')
     licence = licence or 'unspecified'
     if add.min_covar is not None:
-        provenance['min_covar'] = float(add.min_covar)
+        floor = floor_key(add.min_covar)
+        provenance['min_covar'] = list(floor) if isinstance(floor, tuple) else floor
     if add.provenance:
         provenance['hybrid'] = add.provenance
     final_likelihood(provenance, add.model, sequences)

@@ -8,6 +8,7 @@ of the worker that runs it. A model trained on all of a class's takes has the em
 (its random state is the base seed itself, as the committed libraries were trained); fold
 models and retries append their identity ([seed, fold + 1], [..., attempt]).
 """
+import math
 import re
 import time
 
@@ -93,6 +94,27 @@ def with_floor(specs, min_covar):
     if not float(min_covar) > 0:
         raise ValueError(f'min_covar must be positive, got {min_covar}')
     return [{**c, 'min_covar': float(min_covar)} for c in specs]
+
+
+SMALLEST_FLOOR = 1e-6     # a relative floor never goes below this (a joint that never moves)
+
+
+def relative_floor(sequences, fraction, min_covar=None):
+    """
+    Return one variance floor per feature: fraction x that feature's variance in sequences.
+
+    sequences: every (T, F) observation array the library is trained on, of all its classes
+    pooled, so that every class gets the same floor (a broad class must not get a broader
+    one). min_covar, if given, is a lower bound (the absolute floor); SMALLEST_FLOOR always.
+    """
+    if isinstance(fraction, bool) or not (isinstance(fraction, (int, float)) and
+                                          math.isfinite(fraction) and fraction > 0):
+        raise ValueError(f'the relative floor must be a positive fraction, got {fraction!r}')
+    Y = np.concatenate([np.asarray(X, dtype=float) for X in sequences])
+    floor = np.maximum(float(fraction) * Y.var(axis=0), SMALLEST_FLOOR)
+    if min_covar is not None:
+        floor = np.maximum(floor, float(min_covar))
+    return [float(v) for v in floor]
 
 
 def make_model(spec, iterations=100, tol=None, seed=0, **overrides):
