@@ -2,7 +2,7 @@
 from fhmm_ros.core import topology as topo
 from fhmm_ros.core.hmm import GaussianHMM, segment_transmat, SKIP_SHARE
 from fhmm_ros.mocap import Motion
-from fhmm_ros.training import build
+from fhmm_ros.training import build, fit
 from fhmm_ros.training.data import TrainingError
 import numpy as np
 import pytest
@@ -76,3 +76,22 @@ def test_training_records_it_and_refuses_it_for_an_fhmm(tmp_path):
     with pytest.raises(TrainingError, match='init must be'):
         build.train_library(data, tmp_path / 'g', kind='hmm', states=3, iterations=1,
                             progress=False, init='flat')
+
+
+def test_a_failed_segments_start_is_retried_at_random_and_recorded(tmp_path, monkeypatch):
+    def broken(self, sequences, rng):
+        raise FloatingPointError('a degenerate run')
+    monkeypatch.setattr(GaussianHMM, '_init_from_segments', broken)
+    rng = np.random.default_rng(7)
+    joints = ('a', 'b')
+    data = {'wave': [(f'w{k}', Motion(joint_names=joints, rate=30.0, label='wave',
+                                      positions=np.cumsum(rng.normal(0, .1, (40, 2)), axis=0)))
+                     for k in range(3)]}
+    lib = build.train_library(data, tmp_path / 'lib', kind='hmm', states=4, iterations=2,
+                              progress=False, init='segments')
+    provenance = lib['wave'].provenance
+    assert provenance['init'] == 'random'
+    assert provenance['fit_errors'] == ['FloatingPointError: a degenerate run']
+    model, errors = fit.fit_model({'family': 'hmm', 'n_states': 4, 'init': 'segments'},
+                                  [m.positions for _, m in data['wave']], iterations=2)
+    assert model.init == 'random' and len(errors) == 1

@@ -209,8 +209,8 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
             provenance['states_per_s'] = float(states_per_s)
         if recentre_by:
             provenance['recentred_by'] = str(recentre_by)
-        if init is not None:
-            provenance['init'] = init
+        if init is not None:                 # the start kept: random after a failed one
+            provenance['init'] = result.get('init') or init
         model = model_of(specs[label], result['arrays'])
         with_model_facts(provenance, model, items, rate, features)
         models.append(MotionModel(label=label, model=model,

@@ -182,10 +182,18 @@ def fit_with_retries(make, sequences, attempts=FIT_ATTEMPTS, callback=None, name
 
 
 def fit_model(spec, sequences, iterations=100, tol=None, seed=0, callback=None):
-    """Fit a spec with the fit policy; attempt a is seeded task_seed(seed) then (seed, a)."""
+    """
+    Fit a spec with the fit policy; attempt a is seeded task_seed(seed) then (seed, a).
+
+    The segments start (GaussianHMM init='segments') does not depend on the seed, so a retry
+    after it failed starts at random instead (the model's `init` says which start it kept).
+    """
+    segments = as_spec(spec).get('init') == 'segments'
+
     def make(attempt):
+        overrides = {'init': 'random'} if attempt and segments else {}
         return make_model(spec, iterations, tol, seed if attempt == 0 else
-                          task_seed(seed, attempt))
+                          task_seed(seed, attempt), **overrides)
     return fit_with_retries(make, sequences, callback=callback, name=spec_name(spec))
 
 
@@ -200,10 +208,11 @@ def fit_task(spec, sequences, iterations=100, tol=None, seed=0, score=(), progre
     Fit one model and score further sequences with it: a pure task for the job runner.
 
     Returns plain data (the parameter arrays, the EM history, failed attempts, per-frame
-    scores of `score`, seconds) so that it travels cheaply back from a worker.
+    scores of `score`, the HMM start kept (None for an FHMM), seconds) so that it travels
+    cheaply back from a worker.
     """
     start = time.perf_counter()
     model, errors = fit_model(spec, sequences, iterations, tol, seed, callback=progress)
     return {'arrays': model_arrays(model), 'history': list(model.monitor_.history),
             'errors': errors, 'scores': per_frame_scores(model, score),
-            'seconds': time.perf_counter() - start}
+            'init': getattr(model, 'init', None), 'seconds': time.perf_counter() - start}
