@@ -57,12 +57,16 @@ def test_it_is_deterministic_and_em_only_climbs_from_it():
         GaussianHMM(3, init='kmeans').fit(takes)
 
 
-def test_training_records_it_and_refuses_it_for_an_fhmm(tmp_path):
-    rng = np.random.default_rng(6)
-    joints = ('a', 'b')
-    data = {'wave': [(f'w{k}', Motion(joint_names=joints, rate=30.0, label='wave',
+def wave_takes(seed):
+    """Return {'wave': three 40-frame random-walk takes on two joints}, as training takes."""
+    rng = np.random.default_rng(seed)
+    return {'wave': [(f'w{k}', Motion(joint_names=('a', 'b'), rate=30.0, label='wave',
                                       positions=np.cumsum(rng.normal(0, .1, (40, 2)), axis=0)))
                      for k in range(3)]}
+
+
+def test_training_records_it_and_refuses_it_for_an_fhmm(tmp_path):
+    data = wave_takes(6)
     lib = build.train_library(data, tmp_path / 'lib', kind='hmm', states=4, iterations=2,
                               progress=False, init='segments')
     assert lib['wave'].provenance['init'] == 'segments'
@@ -82,11 +86,7 @@ def test_a_failed_segments_start_is_retried_at_random_and_recorded(tmp_path, mon
     def broken(self, sequences, rng):
         raise FloatingPointError('a degenerate run')
     monkeypatch.setattr(GaussianHMM, '_init_from_segments', broken)
-    rng = np.random.default_rng(7)
-    joints = ('a', 'b')
-    data = {'wave': [(f'w{k}', Motion(joint_names=joints, rate=30.0, label='wave',
-                                      positions=np.cumsum(rng.normal(0, .1, (40, 2)), axis=0)))
-                     for k in range(3)]}
+    data = wave_takes(7)
     lib = build.train_library(data, tmp_path / 'lib', kind='hmm', states=4, iterations=2,
                               progress=False, init='segments')
     provenance = lib['wave'].provenance
