@@ -52,6 +52,10 @@ def description(s):
         shape += f', more for long motions ({s["states_per_s"]:g} per second of a take)'
     takes = 'all takes' if s['exemplars'] == 'all' else f'{s["exemplars"]} takes'
     floor = '' if s.get('min_covar') is None else f', variance floor {s["min_covar"]:g} rad^2'
+    relative = s.get('min_covar_relative')
+    if relative is not None:
+        floor += (f' or {relative:g} x each feature variance, if higher' if floor else
+                  f', variance floor {relative:g} x each feature variance')
     if s.get('velocity_span'):
         floor += (f', observing joint positions and velocities (over {s["velocity_span"]} '
                   f'frames, x {s.get("velocity_weight", 0.1):g} s)')
@@ -97,7 +101,8 @@ def calibrate(out, data, s, cache, jobs):
                              velocity_weight=float(s.get('velocity_weight', 0.1)),
                              emission_dof=s.get('emission_dof'),
                              states_per_s=s.get('states_per_s'),
-                             recentre=_recentre(s), init=s.get('init') or 'random')
+                             recentre=_recentre(s), init=s.get('init') or 'random',
+                             floor_relative=s.get('min_covar_relative'))
     window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,
