@@ -162,3 +162,36 @@ def test_on_real_takes_the_exact_score_lies_within_each_value_and_its_gap(hdm05_
         np.testing.assert_allclose(value[certified], truth[certified], rtol=1e-9)
         n_certified += int(certified.sum())
     assert n_certified > 0
+
+
+def test_windows_stacked_in_one_bank_score_as_one_bank_per_window(library):
+    # Three windows' filters in one stack (strides 1, 3 and 5; the 2-frame window has only
+    # two filters) give each window's values and gaps exactly as a bank of its own.
+    models, X = library
+    lengths = [2, 9, 20]
+    stacked = BankScorer(models, window=lengths, n_filters=4)
+    alone = [BankScorer(models, window=w, n_filters=4) for w in lengths]
+    assert stacked.window == 2 and stacked.n_filters == alone[0].n_filters == 2
+    for y in X:
+        log_p, frames = stacked.update_windows(y)
+        for w, bank in enumerate(alone):
+            value, n = bank.update(y)
+            assert frames[w] == n
+            np.testing.assert_allclose(log_p[w], value, rtol=1e-12)
+        np.testing.assert_allclose(stacked.gaps, alone[0].gaps, rtol=1e-9, atol=1e-300)
+    with pytest.raises(ValueError, match='window'):
+        BankScorer(models, window=[])
+    with pytest.raises(ValueError, match='window'):
+        BankScorer(models, window=[8, 0])
+
+
+def test_the_exact_bank_stacks_windows_too(library):
+    models, X = library
+    stacked = BankScorer(models, window=[5, 12], exact=True)
+    alone = [BankScorer(models, window=w, exact=True) for w in (5, 12)]
+    for y in X[:30]:
+        log_p, frames = stacked.update_windows(y)
+        for w, bank in enumerate(alone):
+            value, n = bank.update(y)
+            assert frames[w] == n
+            np.testing.assert_allclose(log_p[w], value, rtol=1e-12)

@@ -98,11 +98,11 @@ class _Group:
         self.log_p = np.empty((self.G, 0))
         self.log_E = np.empty((self.G, 0))
 
-    def open_filter(self):
-        """Append a filter that has seen no frame yet."""
-        self.alpha = np.concatenate([self.alpha, np.zeros((self.G, 1, self.K))], axis=1)
-        self.log_p = np.concatenate([self.log_p, np.zeros((self.G, 1))], axis=1)
-        self.log_E = np.concatenate([self.log_E, np.full((self.G, 1), -np.inf)], axis=1)
+    def open_filter(self, count=1):
+        """Append `count` filters that have seen no frame yet."""
+        self.alpha = np.concatenate([self.alpha, np.zeros((self.G, count, self.K))], axis=1)
+        self.log_p = np.concatenate([self.log_p, np.zeros((self.G, count))], axis=1)
+        self.log_E = np.concatenate([self.log_E, np.full((self.G, count), -np.inf)], axis=1)
 
     def keep(self, which):
         """Keep only the filters selected by the (S,) bool `which`."""
@@ -130,7 +130,7 @@ class _Group:
 
     def update(self, y, opened, frames, log_b=None):
         """
-        One frame for every filter; `opened`: the last filter was just opened (no frame yet).
+        One frame for every filter; `opened`: how many filters, the last ones, were just opened.
 
         frames: (S,) frames each filter has seen before this one (selects reachable states).
         log_b: the frame's (G, K) log-densities if already computed (log_densities(y)).
@@ -139,11 +139,12 @@ class _Group:
             log_b = self.log_densities(y)
         stepper, entry = ((self.log_step, self.log_entry) if self.exact
                           else (self.step, self.entry))
+        opened = int(opened)
         if opened:
             pred = np.empty_like(self.alpha)
-            if pred.shape[1] > 1:
-                pred[:, :-1] = stepper(self.alpha[:, :-1])
-            pred[:, -1] = entry
+            if pred.shape[1] > opened:
+                pred[:, :-opened] = stepper(self.alpha[:, :-opened])
+            pred[:, -opened:] = entry[:, None]
         else:
             pred = stepper(self.alpha)
         if self.exact:
@@ -175,7 +176,9 @@ class BankScorer:
 
     window=None: segment mode, everything since reset() from each model's start distribution.
     window=L frames: sliding window of length in [L - L / n_filters, L], chains entered in any
-    state (uniform per chain), cost per frame independent of L.
+    state (uniform per chain), cost per frame independent of L. window may also be a list of
+    lengths: all their staggered filters share one stack, so a frame costs one update per
+    group of models whatever the number of windows (update_windows gives every window).
     emission: a scoring.Emission for the frames' densities (None: the models' Gaussians).
     """
 
@@ -183,17 +186,27 @@ class BankScorer:
         self.models = list(models)
         if not self.models:
             raise ValueError('models is empty: a bank needs at least one model')
-        self.window = None if window is None else int(window)
-        if self.window is not None and self.window < 1:
-            raise ValueError(f'window must be >= 1 frame, got {window}')
-        self.n_filters = 1 if self.window is None else int(max(1, min(n_filters, self.window)))
-        self.stride = None if self.window is None else max(1, self.window // self.n_filters)
+        if window is None:
+            self.windows = None
+        else:
+            self.windows = np.atleast_1d(np.asarray(window)).astype(int)
+            if self.windows.ndim != 1 or not len(self.windows):
+                raise ValueError(f'window must be a length or a list of lengths, got {window}')
+            if self.windows.min() < 1:
+                raise ValueError(f'window must be >= 1 frame, got {window}')
+        if self.windows is None:
+            self.window, self.n_filters, self.stride, self._strides = None, 1, None, None
+        else:
+            counts = np.clip(int(n_filters), 1, self.windows)        # filters per window
+            self._strides = np.maximum(1, self.windows // counts)
+            self.window, self.n_filters = int(self.windows[0]), int(counts[0])
+            self.stride = int(self._strides[0])
         self.exact = bool(exact)
         keys = {}
         for i, m in enumerate(self.models):
             key = (type(m).__name__, tuple(len(p) for p in m.chain_parameters()[0]))
             keys.setdefault(key, []).append(i)
-        entry = 'start' if self.window is None else 'uniform'
+        entry = 'start' if self.windows is None else 'uniform'
         self._groups = [(idx, _Group([self.models[i] for i in idx], entry, self.exact,
                                      emission))
                         for idx in keys.values()]
@@ -203,40 +216,64 @@ class BankScorer:
         """Forget the stream: the next frame opens a new segment / window."""
         for _, g in self._groups:
             g.clear()
-        self._frames = np.empty(0, dtype=int)
+        self._frames = np.empty(0, dtype=int)    # frames each filter has seen
+        self._owner = np.empty(0, dtype=int)     # the window each filter belongs to
+        self._oldest = None                      # each window's oldest filter (stack index)
         self._seen = 0
+
+    def _advance(self, y, densities):
+        """Add one frame to every filter (opening and dropping filters as the windows say)."""
+        y = np.asarray(y, dtype=float)
+        if densities is None:
+            densities = [None] * len(self._groups)
+        if self.windows is None:
+            opening = np.array([0]) if self._seen == 0 else np.empty(0, dtype=int)
+        else:
+            opening = np.flatnonzero(self._seen % self._strides == 0)
+        if len(opening):
+            self._frames = np.append(self._frames, np.zeros(len(opening), dtype=int))
+            self._owner = np.append(self._owner, opening)
+            self._oldest = None
+            for _, g in self._groups:
+                g.open_filter(len(opening))
+        # Filters are opened at the end of the stack, so the fresh ones are the last.
+        for (_, g), log_b in zip(self._groups, densities):
+            g.update(y, len(opening), self._frames, log_b)
+        self._frames += 1
+        self._seen += 1
+        if self.windows is not None:
+            keep = self._frames <= self.windows[self._owner]
+            if not keep.all():
+                self._frames, self._owner = self._frames[keep], self._owner[keep]
+                self._oldest = None
+                for _, g in self._groups:
+                    g.keep(keep)
+        if self._oldest is None:    # filters are stacked oldest first within each window
+            count = 1 if self.windows is None else len(self.windows)
+            self._oldest = np.array([np.argmax(self._owner == w) for w in range(count)])
 
     def update(self, y, densities=None):
         """
         Add one frame y (D,); return (log P per model (n_models,), frames scored).
 
-        densities: the frame's group_densities(y) from a bank of the same models, to score
-        it once for several banks. Afterwards ``gaps`` (n_models,) tells how far below the
-        exact value each may be.
+        With several windows, the first window's. densities: the frame's group_densities(y)
+        from a bank of the same models, to score it once for several banks. Afterwards
+        ``gaps`` (n_models,) tells how far below the exact value each may be.
         """
-        y = np.asarray(y, dtype=float)
-        if densities is None:
-            densities = [None] * len(self._groups)
-        opening = (self._seen == 0 if self.window is None else self._seen % self.stride == 0)
-        if opening:
-            self._frames = np.append(self._frames, 0)
-            for _, g in self._groups:
-                g.open_filter()
-        # A filter is opened at the end of the stack, so only the last one can be fresh.
-        for (_, g), log_b in zip(self._groups, densities):
-            g.update(y, opening, self._frames, log_b)
-        self._frames += 1
-        self._seen += 1
-        if self.window is not None:
-            keep = self._frames <= self.window
-            if not keep.all():
-                self._frames = self._frames[keep]
-                for _, g in self._groups:
-                    g.keep(keep)
+        self._advance(y, densities)
+        first = self._oldest[0]
         out = np.empty(len(self.models))
         for idx, g in self._groups:
-            out[idx] = g.log_p[:, 0]
-        return out, int(self._frames[0])
+            out[idx] = g.log_p[:, first]
+        return out, int(self._frames[first])
+
+    def update_windows(self, y, densities=None):
+        """Add one frame y (D,); return (log P (n_windows, n_models), frames (n_windows,))."""
+        self._advance(y, densities)
+        out = np.empty((len(self._oldest), len(self.models)))
+        for idx, g in self._groups:
+            out[:, idx] = g.log_p[:, self._oldest].T
+        return out, self._frames[self._oldest]
 
     def group_densities(self, y):
         """Return one frame's (G, K) log-densities of each group of models (update's input)."""
@@ -264,9 +301,11 @@ class BankScorer:
     def gaps(self):
         """(n_models,): how far below the exact log P each last value may be (0: exact)."""
         out = np.zeros(len(self.models))
+        if self._oldest is None:
+            return out
         for idx, g in self._groups:
             if g.log_E.shape[1] and not self.exact:
-                out[idx] = np.logaddexp(0.0, g.log_E[:, 0])
+                out[idx] = np.logaddexp(0.0, g.log_E[:, self._oldest[0]])
         return out
 
     @property
@@ -279,25 +318,24 @@ class MultiWindowScorer:
     """
     Per-frame log-likelihood of every model over sliding windows of several lengths, averaged.
 
-    windows: window lengths in frames (each a BankScorer window, n_filters staggered filters).
-    A frame is scored once and fed to every window's filters. update(y) returns (mean over
-    the windows of log P / frames (n_models,) times the longest window's frames, those
-    frames): the mean of per-frame scores weighs the recent past most, where the shortest
-    window sees only the current motion and the longer ones its context. One window: exactly
-    that window's BankScorer.update.
+    windows: window lengths in frames (each with n_filters staggered filters, all in one
+    BankScorer stack). A frame is scored once and advances every window's filters together.
+    update(y) returns (mean over the windows of log P / frames (n_models,) times the longest
+    window's frames, those frames): the mean of per-frame scores weighs the recent past most,
+    where the shortest window sees only the current motion and the longer ones its context.
+    One window: exactly that window's BankScorer.update.
     """
 
     def __init__(self, models, windows, n_filters=4, exact=False, emission=None):
         windows = [int(w) for w in windows]
         if not windows:
             raise ValueError('windows is empty: give at least one window length')
-        self.banks = [BankScorer(models, window=w, n_filters=n_filters, exact=exact,
-                                 emission=emission) for w in windows]
+        self.bank = BankScorer(models, window=windows, n_filters=n_filters, exact=exact,
+                               emission=emission)
 
     def reset(self):
         """Forget the stream in every window."""
-        for bank in self.banks:
-            bank.reset()
+        self.bank.reset()
 
     def update(self, y, densities=None):
         """
@@ -305,17 +343,12 @@ class MultiWindowScorer:
 
         densities: the frame's group_densities(y) from a bank of the same models, if known.
         """
-        if len(self.banks) == 1:
-            return self.banks[0].update(y, densities)
-        if densities is None:
-            densities = self.banks[0].group_densities(y)
-        per_frame, frames = 0.0, 0
-        for bank in self.banks:
-            log_p, n = bank.update(y, densities)
-            per_frame = per_frame + log_p / n
-            frames = max(frames, n)
-        return per_frame / len(self.banks) * frames, frames
+        if len(self.bank.windows) == 1:
+            return self.bank.update(y, densities)
+        log_p, frames = self.bank.update_windows(y, densities)
+        longest = int(frames.max())
+        return (log_p / frames[:, None]).mean(axis=0) * longest, longest
 
     def log_densities(self, y):
         """Return one frame's log-densities per model (BankScorer.log_densities)."""
-        return self.banks[0].log_densities(y)
+        return self.bank.log_densities(y)
