@@ -433,6 +433,16 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     with pytest.raises(ValueError, match='is not recentred'):   # trained as they are
         lopo.write_calibration(lib.path, takes, replace(chosen, recentre=True),
                                window_s=1.0, cache=cache)
+    with pytest.raises(ValueError, match='variance floor'):   # one floor, not per feature
+        lopo.write_calibration(lib.path, takes, replace(chosen, floor_relative=0.25),
+                               window_s=1.0, cache=cache)
+    relative = replace(chosen, floor_relative=0.25)
+    per_feature = lopo.train_models(takes, relative, tmp_path / 'relative')
+    lopo.check_trained_as(per_feature, relative)
+    for other in (chosen, replace(relative, floor_relative=0.5),
+                  replace(relative, min_covar=1e6)):   # bound above the floors it has
+        with pytest.raises(ValueError, match='variance floor'):
+            lopo.check_trained_as(per_feature, other)
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')
     with pytest.raises(ValueError, match='labels'):
         lopo.write_calibration(others.path, takes, chosen, window_s=1.0, cache=cache)

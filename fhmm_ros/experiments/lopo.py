@@ -821,6 +821,38 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
             'train_arguments': settings.train_arguments()}
 
 
+def check_trained_as(lib, settings):
+    """Raise ValueError unless every model of the loaded library was trained with settings."""
+    for m in lib:
+        shape = (m.kind, m.chains, m.states, m.provenance.get('states_per_s'))
+        states_ok = (m.states == settings.states if settings.states_per_s is None
+                     else m.states >= settings.states)     # long motions may have more
+        if not states_ok or shape[:2] + shape[3:] != (settings.kind, settings.chains,
+                                                      settings.states_per_s):
+            raise ValueError(f'{lib.path}: model {m.label!r} is {shape} (kind, chains, '
+                             f'states, states per second), not the calibrated {settings.name}')
+        relative = m.provenance.get('min_covar_relative')
+        floor = m.provenance.get('min_covar')
+        if relative is None:       # one floor for every feature, as given
+            floor_ok = settings.floor_relative is None and floor == settings.min_covar
+        else:                      # floors per feature, none below the given bound
+            floor_ok = (relative == settings.floor_relative and (
+                settings.min_covar is None or min(floor) >= settings.min_covar))
+        if not floor_ok:
+            had = floor if relative is None else f'{relative:g} x each feature variance'
+            raise ValueError(f'{lib.path}: model {m.label!r} has variance floor {had}, not '
+                             f'the calibrated {settings.name}')
+        recentred = 'recentred_by' in m.provenance
+        if recentred != bool(settings.recentre):
+            state = 'recentred' if recentred else 'not recentred'
+            raise ValueError(f'{lib.path}: model {m.label!r} is {state} (training.recentre), '
+                             f'unlike the calibrated {settings.name}')
+        init = m.provenance.get('init', 'random')
+        if init != settings.init:
+            raise ValueError(f'{lib.path}: model {m.label!r} started EM {init} (init), unlike '
+                             f'the calibrated {settings.name}')
+
+
 def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
                       cache='/tmp/lopo_cache', jobs=1, seed=0, lopo_figures=None):
     """
@@ -832,25 +864,7 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
     from fhmm_ros.library import add_models, load_library
     from fhmm_ros.core.engine import RECORD
     lib = load_library(folder)
-    for m in lib:
-        shape = (m.kind, m.chains, m.states, m.provenance.get('min_covar'),
-                 m.provenance.get('states_per_s'))
-        states_ok = (m.states == settings.states if settings.states_per_s is None
-                     else m.states >= settings.states)     # long motions may have more
-        if not states_ok or shape[:2] + shape[3:] != (settings.kind, settings.chains,
-                                                      settings.min_covar, settings.states_per_s):
-            raise ValueError(f'{folder}: model {m.label!r} is {shape} (kind, chains, states, '
-                             f'variance floor, states per second), not the calibrated '
-                             f'{settings.name}')
-        recentred = 'recentred_by' in m.provenance
-        if recentred != bool(settings.recentre):
-            state = 'recentred' if recentred else 'not recentred'
-            raise ValueError(f'{folder}: model {m.label!r} is {state} (training.recentre), '
-                             f'unlike the calibrated {settings.name}')
-        init = m.provenance.get('init', 'random')
-        if init != settings.init:
-            raise ValueError(f'{folder}: model {m.label!r} started EM {init} (init), unlike '
-                             f'the calibrated {settings.name}')
+    check_trained_as(lib, settings)
     record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed)
     if lopo_figures is not None:
         record['lopo'] = lopo_figures
