@@ -90,9 +90,9 @@ def main(argv=None):
     X0 = stream(base_lib, args.frames)
     base_us = per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
                         X0, base_lib.rate_hz, True) * 1e6
-    print(f'{"library":<40} {"mode":<24} {"µs/frame":>9} {"vs baseline window":>19} '
+    print(f'{"library":<40} {"mode":<28} {"µs/frame":>9} {"vs baseline window":>19} '
           f'{"vs window here":>15}')
-    print(f'{"default at baseline (baseline engine)":<40} {"window 2 s":<24} {base_us:9.1f} '
+    print(f'{"default at baseline (baseline engine)":<40} {"window 2 s":<28} {base_us:9.1f} '
           f'{1.0:18.2f}x')
     for folder in [None] + list(args.models):
         lib = load_library(folder)
@@ -119,11 +119,11 @@ def main(argv=None):
         for label, times in runs.items():
             us = min(times)
             ratio = float(np.median(np.array(times) / here))
-            print(f'{name:<40} {label:<24} {us:9.1f} {us / base_us:18.2f}x {ratio:14.2f}x')
+            print(f'{name:<40} {label:<28} {us:9.1f} {us / base_us:18.2f}x {ratio:14.2f}x')
         if folder is None:
             seg = per_frame(lambda: old.StreamRecognizer(base_lib, mode='segment'), X0,
                             base_lib.rate_hz, False) * 1e6
-            print(f'{"default at baseline (baseline engine)":<40} {"segment, gap":<24} '
+            print(f'{"default at baseline (baseline engine)":<40} {"segment, gap":<28} '
                   f'{seg:9.1f} {seg / base_us:18.2f}x')
     return 0
 

@@ -25,25 +25,25 @@ licence: CC-BY-SA-3.0
 recognition:
   normaliser: none
   window_s: 1.0
-  window_scales: [1.0, 2.0]   # window mode scores a 1 s and a 2 s window together (LOPO)
+  window_scales: [1.0, 1.5, 3.0]   # window mode scores 1, 1.5 and 3 s windows together (LOPO)
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+2 s
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+1.5+3 s
     figures:
       take_accuracy: 0.9787
       takes: 188
       take_right: 184
       take_accuracy_raw: 0.9787
       worst_class: sneak2StepsLStart
-      window_accuracy: 0.8415
-      window_accuracy_thresholded: 0.8333
+      window_accuracy: 0.8649
+      window_accuracy_thresholded: 0.8542
       window_false_unknown: 0.0107
-      segment_accuracy: 0.8
-      segment_take_accuracy: 0.9309
-      segment_time_accuracy: 0.8062
-      segments: 200
-      true_boundaries: 164
+      segment_accuracy: 0.8432
+      segments: 185
+      segment_take_accuracy: 0.9043
       boundary_error_median_s: 0.2
-      boundary_within_0.5s: 0.9257
+      segment_time_accuracy: 0.8212
+      true_boundaries: 164
+      boundary_within_0.5s: 0.8762
       continuous_false_unknown: 0.0117
       continuous_false_label: 0.9333
       continuous_accuracy: 0.9001
@@ -58,51 +58,65 @@ recognition:
       switching_boundary_error_median_s: 0.0333
       false_unknown_takes: 0.0053
       false_label_takes: 0.9202
-      false_label_window: 0.9615
+      false_label_window: 0.9631
+    # each fold picks its window scales by its inner folds among the stage-4 windows
     nested:
-      take_accuracy: 0.984
+      take_accuracy: 0.9787
       takes: 188
-      take_right: 185
-      take_accuracy_raw: 0.984
+      take_right: 184
+      take_accuracy_raw: 0.9787
       worst_class: sneak2StepsLStart
-      window_accuracy: 0.8456
-      window_accuracy_thresholded: 0.8349
-      window_false_unknown: 0.0133
-      segment_accuracy: 0.7971
-      segment_take_accuracy: 0.9468
-      segment_time_accuracy: 0.8064
-      segments: 207
+      window_accuracy: 0.8573
+      window_accuracy_thresholded: 0.8486
+      window_false_unknown: 0.0112
+      segment_accuracy: 0.8238
+      segments: 193
+      segment_take_accuracy: 0.9149
+      boundary_error_median_s: 0.2
+      segment_time_accuracy: 0.8076
       true_boundaries: 164
-      boundary_error_median_s: 0.1667
-      boundary_within_0.5s: 0.9509
-      continuous_false_unknown: 0.0127
-      continuous_false_label: 0.9338
-      continuous_accuracy: 0.8797
-      continuous_accuracy_thresholded: 0.869
-      continuous_segment_accuracy: 0.9398
-      continuous_segments: 166
-      continuous_segment_take_accuracy: 0.9309
-      continuous_boundary_error_median_s: 0.0333
-      switching_segment_accuracy: 0.9422
-      switching_segments: 173
-      switching_segment_take_accuracy: 0.9628
+      boundary_within_0.5s: 0.895
+      continuous_false_unknown: 0.0117
+      continuous_false_label: 0.9333
+      continuous_accuracy: 0.9001
+      continuous_accuracy_thresholded: 0.8904
+      continuous_segment_accuracy: 0.9515
+      continuous_segments: 165
+      continuous_segment_take_accuracy: 0.9362
+      continuous_boundary_error_median_s: 0.05
+      switching_segment_accuracy: 0.9695
+      switching_segments: 164
+      switching_segment_take_accuracy: 0.9521
       switching_boundary_error_median_s: 0.0333
-      false_unknown_takes: 0.0106
-      false_label_takes: 0.9255
-      false_label_window: 0.9595
+      false_unknown_takes: 0.0053
+      false_label_takes: 0.9202
+      false_label_window: 0.9626
     candidates:
-    - HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10
+    - HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10
     windows:
-    - 1.0
     - 1+2
     - 1+1.5+3
-    - 1+4
     - 1+2+4
     iterations: 100
-    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10 --windows 1 1+2 1+1.5+3 1+4 1+2+4 --cache
-      --jobs 1, merged with the same at --windows 1+2 after segment mode''s switching boundaries were added
-      (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates at window
-      1, session 5)'
+    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 1+1.5+3 1+2+4 --cache
+      --jobs 2 (stage 4, session 10: window scales again for the segments-start models; shipped in
+      session 11, once core.bank scored three windows for less than two had cost)'
+    # stage 4: inner sums (take + window accuracy over the three folds' inner pairs)
+    stage_4_windows:
+      inner_sum: {1+2: 5.267, 1+1.5+3: 5.286, 1+2+4: 5.261}
+    # stage 2 (session 6): window scales for the setting stage 1 chose, random EM starts
+    stage_2_windows:
+      choice: 1+2
+      windows:
+      - 1.0
+      - 1+2
+      - 1+1.5+3
+      - 1+4
+      - 1+2+4
+      command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10 --windows 1 1+2 1+1.5+3 1+4 1+2+4 --cache
+        --jobs 1, merged with the same at --windows 1+2 after segment mode''s switching boundaries were added
+        (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates at window
+        1, session 5)'
     # segment mode with boundaries: switching and continuous mode: their parameters chosen on
     # each fold's inner folds over lopo.CONTINUOUS_GRID, which since session 7 holds an
     # end-state hazard (end_switch) and switch 1e-5; run at --windows 1+2 (the continuous_*
@@ -162,8 +176,40 @@ recognition:
         random_seed_2: {takes: 184, window: 0.861, switching_segments: 0.959, continuous: 0.907, sneak: 6/9}
         segments: {takes: 184, window: 0.841, switching_segments: 0.970, continuous: 0.900, sneak: 6/9}
       command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 --cache --jobs 2; the
-        same without +seg at --seed 1 and --seed 2 (seed 0: session 8); nested above: each fold picks
+        same without +seg at --seed 1 and --seed 2 (seed 0: session 8); nested below: each fold picks
         between random (seed 0) and segments by its inner folds'
+      # each fold picks between random (seed 0) and segments init by its inner folds
+      nested:
+        take_accuracy: 0.984
+        takes: 188
+        take_right: 185
+        take_accuracy_raw: 0.984
+        worst_class: sneak2StepsLStart
+        window_accuracy: 0.8456
+        window_accuracy_thresholded: 0.8349
+        window_false_unknown: 0.0133
+        segment_accuracy: 0.7971
+        segment_take_accuracy: 0.9468
+        segment_time_accuracy: 0.8064
+        segments: 207
+        true_boundaries: 164
+        boundary_error_median_s: 0.1667
+        boundary_within_0.5s: 0.9509
+        continuous_false_unknown: 0.0127
+        continuous_false_label: 0.9338
+        continuous_accuracy: 0.8797
+        continuous_accuracy_thresholded: 0.869
+        continuous_segment_accuracy: 0.9398
+        continuous_segments: 166
+        continuous_segment_take_accuracy: 0.9309
+        continuous_boundary_error_median_s: 0.0333
+        switching_segment_accuracy: 0.9422
+        switching_segments: 173
+        switching_segment_take_accuracy: 0.9628
+        switching_boundary_error_median_s: 0.0333
+        false_unknown_takes: 0.0106
+        false_label_takes: 0.9255
+        false_label_window: 0.9595
     # nested over both stages: each fold picks by its inner folds among the 17 settings at
     # window 1 s and the window candidates of HMM-20 and HMM-15 + velocity 4x0.2 + t10
     nested_both_stages:

@@ -11,13 +11,13 @@ recognition:
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -20.89668190014205, window: -28.93965201419952, continuous: -35.14883882361193}
-  lag_s: 0.5
+  threshold: {segment: -20.89668190014205, window: -28.793044678767163, continuous: -35.14883882361193}
+  lag_s: 0.75
   continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
   segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.001}
   normaliser: none
   window_s: 1.0
-  window_scales: [1.0, 2.0]
+  window_scales: [1.0, 1.5, 3.0]
   unknown_quantile: 0.02
   chosen_by: leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and thresholds from the held-out
     scores of the folds trained on all but one performer
@@ -25,32 +25,40 @@ recognition:
     --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2', --emission-dof,
     '10', --init, segments]
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+2 s
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+1.5+3 s
     figures: {take_accuracy: 0.9787, takes: 188, take_right: 184, take_accuracy_raw: 0.9787, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8415, window_accuracy_thresholded: 0.8333, window_false_unknown: 0.0107, segment_accuracy: 0.8,
-      segment_take_accuracy: 0.9309, segment_time_accuracy: 0.8062, segments: 200, true_boundaries: 164,
-      boundary_error_median_s: 0.2, boundary_within_0.5s: 0.9257, continuous_false_unknown: 0.0117, continuous_false_label: 0.9333,
+      window_accuracy: 0.8649, window_accuracy_thresholded: 0.8542, window_false_unknown: 0.0107, segment_accuracy: 0.8432,
+      segments: 185, segment_take_accuracy: 0.9043, boundary_error_median_s: 0.2, segment_time_accuracy: 0.8212,
+      true_boundaries: 164, boundary_within_0.5s: 0.8762, continuous_false_unknown: 0.0117, continuous_false_label: 0.9333,
       continuous_accuracy: 0.9001, continuous_accuracy_thresholded: 0.8904, continuous_segment_accuracy: 0.9515,
       continuous_segments: 165, continuous_segment_take_accuracy: 0.9362, continuous_boundary_error_median_s: 0.05,
       switching_segment_accuracy: 0.9695, switching_segments: 164, switching_segment_take_accuracy: 0.9521,
       switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0053, false_label_takes: 0.9202,
-      false_label_window: 0.9615}
-    nested: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8456, window_accuracy_thresholded: 0.8349, window_false_unknown: 0.0133, segment_accuracy: 0.7971,
-      segment_take_accuracy: 0.9468, segment_time_accuracy: 0.8064, segments: 207, true_boundaries: 164,
-      boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.9509, continuous_false_unknown: 0.0127,
-      continuous_false_label: 0.9338, continuous_accuracy: 0.8797, continuous_accuracy_thresholded: 0.869,
-      continuous_segment_accuracy: 0.9398, continuous_segments: 166, continuous_segment_take_accuracy: 0.9309,
-      continuous_boundary_error_median_s: 0.0333, switching_segment_accuracy: 0.9422, switching_segments: 173,
-      switching_segment_take_accuracy: 0.9628, switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0106,
-      false_label_takes: 0.9255, false_label_window: 0.9595}
-    candidates: ['HMM-20 floor 0.03 + velocity 4x0.2, Student-t 10']
-    windows: [1.0, 1+2, 1+1.5+3, 1+4, 1+2+4]
+      false_label_window: 0.9631}
+    nested: {take_accuracy: 0.9787, takes: 188, take_right: 184, take_accuracy_raw: 0.9787, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.8573, window_accuracy_thresholded: 0.8486, window_false_unknown: 0.0112, segment_accuracy: 0.8238,
+      segments: 193, segment_take_accuracy: 0.9149, boundary_error_median_s: 0.2, segment_time_accuracy: 0.8076,
+      true_boundaries: 164, boundary_within_0.5s: 0.895, continuous_false_unknown: 0.0117, continuous_false_label: 0.9333,
+      continuous_accuracy: 0.9001, continuous_accuracy_thresholded: 0.8904, continuous_segment_accuracy: 0.9515,
+      continuous_segments: 165, continuous_segment_take_accuracy: 0.9362, continuous_boundary_error_median_s: 0.05,
+      switching_segment_accuracy: 0.9695, switching_segments: 164, switching_segment_take_accuracy: 0.9521,
+      switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0053, false_label_takes: 0.9202,
+      false_label_window: 0.9626}
+    candidates: ['HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10']
+    windows: [1+2, 1+1.5+3, 1+2+4]
     iterations: 100
-    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10 --windows 1 1+2 1+1.5+3 1+4 1+2+4 --cache
-      --jobs 1, merged with the same at --windows 1+2 after segment mode''s switching boundaries were
-      added (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
-      at window 1, session 5)'
+    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 1+1.5+3 1+2+4 --cache
+      --jobs 2 (stage 4, session 10: window scales again for the segments-start models; shipped in session
+      11, once core.bank scored three windows for less than two had cost)'
+    stage_4_windows:
+      inner_sum: {1+2: 5.267, 1+1.5+3: 5.286, 1+2+4: 5.261}
+    stage_2_windows:
+      choice: 1+2
+      windows: [1.0, 1+2, 1+1.5+3, 1+4, 1+2+4]
+      command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10 --windows 1 1+2 1+1.5+3 1+4 1+2+4 --cache
+        --jobs 1, merged with the same at --windows 1+2 after segment mode''s switching boundaries were
+        added (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
+        at window 1, session 5)'
     segment_switching:
       switching_segment_accuracy: 0.9695
       switching_segments: 164
@@ -74,8 +82,17 @@ recognition:
         random_seed_2: {takes: 184, window: 0.861, switching_segments: 0.959, continuous: 0.907, sneak: 6/9}
         segments: {takes: 184, window: 0.841, switching_segments: 0.97, continuous: 0.9, sneak: 6/9}
       command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 --cache --jobs 2; the
-        same without +seg at --seed 1 and --seed 2 (seed 0: session 8); nested above: each fold picks
+        same without +seg at --seed 1 and --seed 2 (seed 0: session 8); nested below: each fold picks
         between random (seed 0) and segments by its inner folds'
+      nested: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
+        window_accuracy: 0.8456, window_accuracy_thresholded: 0.8349, window_false_unknown: 0.0133, segment_accuracy: 0.7971,
+        segment_take_accuracy: 0.9468, segment_time_accuracy: 0.8064, segments: 207, true_boundaries: 164,
+        boundary_error_median_s: 0.1667, boundary_within_0.5s: 0.9509, continuous_false_unknown: 0.0127,
+        continuous_false_label: 0.9338, continuous_accuracy: 0.8797, continuous_accuracy_thresholded: 0.869,
+        continuous_segment_accuracy: 0.9398, continuous_segments: 166, continuous_segment_take_accuracy: 0.9309,
+        continuous_boundary_error_median_s: 0.0333, switching_segment_accuracy: 0.9422, switching_segments: 173,
+        switching_segment_take_accuracy: 0.9628, switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0106,
+        false_label_takes: 0.9255, false_label_window: 0.9595}
     nested_both_stages: {take_accuracy: 0.984, take_right: 185, worst_class: sneak2StepsLStart, window_accuracy: 0.8445,
       segment_accuracy: 0.8141, segment_take_accuracy: 0.9202, continuous_accuracy: 0.841, continuous_segment_accuracy: 0.8541}
     stage_1:
