@@ -37,6 +37,7 @@ from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
+from fhmm_ros.training.tempo import check_speeds as tempo_speeds
 import numpy as np
 from scipy.optimize import minimize
 
@@ -96,6 +97,11 @@ class Settings:
     recentre: bool = False         # performers moved onto one neutral pose (training.recentre)
     init: str = 'random'           # how EM starts an HMM: 'random' or 'segments' (core.hmm)
     floor_relative: float = None   # floors per feature: this x its variance, >= min_covar
+    speeds: tuple = None           # EM also sees each take replayed at these speeds (tempo)
+
+    def __post_init__(self):
+        if self.speeds is not None:     # a list from JSON: one hashable, canonical tuple
+            object.__setattr__(self, 'speeds', tempo_speeds(self.speeds))
 
     @property
     def emission(self):
@@ -123,6 +129,8 @@ class Settings:
             name += ', recentred'
         if self.init != 'random':
             name += f', {self.init} init'
+        if self.speeds is not None:
+            name += ', tempos x' + '/'.join(f'{v:g}' for v in self.speeds)
         if self.emission_dof is not None:
             name += f', Student-t {self.emission_dof:g}'
         return name
@@ -142,6 +150,10 @@ class Settings:
             del out['init']
         if self.floor_relative is None:
             del out['floor_relative']
+        if self.speeds is None:
+            del out['speeds']
+        else:
+            out['speeds'] = list(self.speeds)
         return out
 
     def training_record(self):
@@ -168,6 +180,8 @@ class Settings:
             args += ['--init', self.init]
         if self.floor_relative is not None:
             args += ['--min-covar-relative', f'{self.floor_relative:g}']
+        if self.speeds is not None:
+            args += ['--speeds'] + [f'{v:g}' for v in self.speeds]
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
@@ -175,7 +189,7 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', optionally +v4[x0.1], +t5, +d7, +r, +seg.
+    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', then +v4[x0.1] +t5 +d7 +r +seg +x0.8,1.25.
 
     Iterations and seed come from the caller; @FLOORrFRACTION floors each feature's variance
     at FRACTION x its variance over the training frames, never below FLOOR (a tiny FLOOR, e.g.
@@ -186,16 +200,17 @@ def parse_settings(text):
     its median take (the states are then a minimum: fhmm_ros.training.build.states_of); +r
     moves each training performer onto one neutral pose before training
     (fhmm_ros.training.recentre); +seg starts EM from equal runs of each take instead of at
-    random (GaussianHMM init 'segments').
+    random (GaussianHMM init 'segments'); +xS1,S2,... also trains on every take replayed at
+    those speed factors (fhmm_ros.training.tempo).
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)(?:r([0-9.eE-]+))?'
                          r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
-                         r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?',
+                         r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?(?:\+x([0-9.,eE]+))?',
                          text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
-    kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg = \
+    kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg, speeds = \
         match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
@@ -214,6 +229,11 @@ def parse_settings(text):
         out['recentre'] = True
     if seg:
         out['init'] = 'segments'
+    if speeds is not None:
+        try:
+            out['speeds'] = tempo_speeds([float(v) for v in speeds.split(',') if v])
+        except ValueError as exc:
+            raise ValueError(f'setting {text!r}: {exc}') from None
     return out
 
 
@@ -270,7 +290,7 @@ def train_models(takes, settings, out, jobs=1):
         features=settings.features, states_per_s=settings.states_per_s, progress=False,
         recentre_by=PERFORMER.pattern if settings.recentre else None,
         init=None if settings.init == 'random' else settings.init,
-        min_covar_relative=settings.floor_relative,
+        min_covar_relative=settings.floor_relative, speeds=settings.speeds,
         data_name='HDM05 (LOPO fold)',
         description=f'LOPO fold library: {settings.name}, performers '
         f'{", ".join(performers(takes))}')
@@ -851,6 +871,10 @@ def check_trained_as(lib, settings):
         if init != settings.init:
             raise ValueError(f'{lib.path}: model {m.label!r} started EM {init} (init), unlike '
                              f'the calibrated {settings.name}')
+        speeds = m.provenance.get('speeds')
+        if (None if speeds is None else tempo_speeds(speeds)) != settings.speeds:
+            raise ValueError(f'{lib.path}: model {m.label!r} was trained at speeds {speeds} '
+                             f'(tempo), unlike the calibrated {settings.name}')
 
 
 def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,

@@ -59,6 +59,9 @@ def description(s):
     if s.get('velocity_span'):
         floor += (f', observing joint positions and velocities (over {s["velocity_span"]} '
                   f'frames, x {s.get("velocity_weight", 0.1):g} s)')
+    if s.get('speeds'):
+        floor += (', each take also replayed at x' + '/'.join(f'{v:g}' for v in s['speeds'])
+                  + ' speed')
     if s.get('init') == 'segments':
         floor += ', EM started from equal runs of each take'
     if s.get('recentre_by'):
@@ -102,7 +105,8 @@ def calibrate(out, data, s, cache, jobs):
                              emission_dof=s.get('emission_dof'),
                              states_per_s=s.get('states_per_s'),
                              recentre=_recentre(s), init=s.get('init') or 'random',
-                             floor_relative=s.get('min_covar_relative'))
+                             floor_relative=s.get('min_covar_relative'),
+                             speeds=s.get('speeds'))
     window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,

@@ -73,6 +73,10 @@ def parser():
                    help="floor each observed feature's variance at FRACTION x its variance "
                    "over all the library's training frames (the same floors for every "
                    'class; --min-covar, if given, bounds them below); see docs/training.md')
+    p.add_argument('--speeds', type=float, nargs='+', default=None, metavar='FACTOR',
+                   help='also train on every take replayed at these speed factors, e.g. '
+                   '0.8 1.25 (a new performer may move faster or slower than the takes); '
+                   'see docs/training.md')
     p.add_argument('--velocity-span', type=int, default=0, metavar='FRAMES',
                    help='also observe each joint velocity, a causal difference over FRAMES '
                    'frames (default 0: positions only; the default library uses 4)')
@@ -154,7 +158,8 @@ def _train(args, runner):
                                states=args.states, topology=args.topology,
                                states_per_s=args.states_per_second,
                                recentre_by=args.recentre_by, init=args.init,
-                               min_covar_relative=args.min_covar_relative, **common)
+                               min_covar_relative=args.min_covar_relative,
+                               speeds=args.speeds, **common)
 
 
 def main(argv=None):
@@ -168,6 +173,9 @@ def main(argv=None):
         if args.min_covar_relative is not None:
             parser().error('--min-covar-relative trains a whole library; --add trains with '
                            'the floors the library records')
+        if args.speeds is not None:
+            parser().error('--speeds trains a whole library; --add trains the new class on '
+                           'its takes as recorded')
         return adapt.run(args.models, args.bag, args.label, iterations=args.iterations,
                          tol=args.tol, seed=args.seed, distance_samples=args.distance_samples,
                          licence=args.licence, short_takes=args.short_takes, quiet=args.quiet)
@@ -184,6 +192,8 @@ def main(argv=None):
     if args.min_covar_relative is not None and (args.select or args.hybrid):
         parser().error('--min-covar-relative floors a plain library (not --select or '
                        '--hybrid)')
+    if args.speeds is not None and (args.select or args.hybrid):
+        parser().error('--speeds trains a plain library (not --select or --hybrid)')
     if args.recentre_by and (args.select or args.hybrid):
         parser().error('--recentre-by trains a plain library (not --select or --hybrid)')
     try:

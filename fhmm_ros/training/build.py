@@ -14,9 +14,10 @@ from fhmm_ros.core.durations import generation_stats
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.hmm import GaussianHMM
 from fhmm_ros.core.scoring import Emission
+from fhmm_ros.core.topology import min_frames
 from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.library.storage import MAX_CHAIN_STATES, MAX_JOINT_STATES
-from fhmm_ros.training import hybrid, recentre
+from fhmm_ros.training import hybrid, recentre, tempo
 from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
                                     TrainingError)
 from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse_specs,
@@ -87,7 +88,7 @@ def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=
         short_takes=s['short_takes'], min_covar=s.get('min_covar'),
         features=features_of(s), emission=emission_of(s), states_per_s=s.get('states_per_s'),
         recentre_by=s.get('recentre_by'), init=s.get('init'),
-        min_covar_relative=s.get('min_covar_relative'))
+        min_covar_relative=s.get('min_covar_relative'), speeds=s.get('speeds'))
 
 
 def emission_of(settings):
@@ -127,7 +128,7 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
                   licence='unspecified', attribution=None, progress=True, description=None,
                   short_takes='error', min_covar=None, features=None,
                   emission=None, states_per_s=None, recentre_by=None, init=None,
-                  min_covar_relative=None):
+                  min_covar_relative=None, speeds=None):
     """
     Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
 
@@ -144,8 +145,12 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     equal runs of each take, core.hmm.GaussianHMM; recorded per model when set);
     min_covar_relative: a floor per observed feature, this fraction of its variance over all
     the library's training frames (fit.relative_floor; min_covar, if given, bounds it below);
-    each model's provenance then records the floors as its 'min_covar' list.
+    each model's provenance then records the floors as its 'min_covar' list. speeds: EM also
+    sees every chosen take replayed at each of these speed factors (training.tempo; recorded
+    per model as 'speeds'; the provenance's takes, durations and end states stay the takes').
     """
+    if speeds is not None:
+        speeds = tempo.check_speeds(speeds)
     if init is not None and init not in GaussianHMM.INITS:
         raise TrainingError(f'init must be one of {GaussianHMM.INITS}, got {init!r}')
     if init == 'segments' and kind != 'hmm':
@@ -182,7 +187,12 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     if len(rates) != 1:
         raise TrainingError(f'takes come at different rates {sorted(rates)}')
     rate = rates.pop()
-    sequences = sequences_of(chosen, features)
+    if speeds is not None:
+        seen = {label: tempo.with_tempos(items, speeds, min_frames(sizes[label], topology))
+                for label, items in chosen.items()}
+    else:
+        seen = chosen
+    sequences = sequences_of(seen, features)
     if min_covar_relative is not None:
         floor = relative_floor([X for seqs in sequences.values() for X in seqs],
                                min_covar_relative, min_covar)
@@ -207,6 +217,8 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
             provenance['min_covar'] = float(min_covar)
         if states_per_s is not None:
             provenance['states_per_s'] = float(states_per_s)
+        if speeds is not None:
+            provenance['speeds'] = list(speeds)
         if recentre_by:
             provenance['recentred_by'] = str(recentre_by)
         if init is not None:                 # the start kept: random after a failed one
