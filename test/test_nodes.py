@@ -29,8 +29,9 @@ RATE = LIB.rate_hz
 
 
 def motion(label):
-    """Return the default library's own greedy motion of label, (T, 20) in library order."""
-    return generate(LIB[label].model, RATE, LIB.joint_names, LOWER, UPPER).positions
+    """Return the default library's motion of label as the generator makes it, (T, 20)."""
+    return generate(LIB[label].model, RATE, LIB.joint_names, LOWER, UPPER,
+                    provenance=LIB[label].provenance).positions
 
 
 @pytest.fixture(scope='module')

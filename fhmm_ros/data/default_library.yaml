@@ -6,6 +6,7 @@ chains: 1
 states: 20                   # per chain
 topology: left-to-right
 init: segments               # EM starts from equal runs of each take (LOPO inner folds, session 9)
+speeds: [0.8, 1.25]          # EM also sees every take replayed at these speeds (LOPO, session 11)
 iterations: 100              # EM iterations, exactly (tol: null)
 tol: null
 seed: 0
@@ -27,81 +28,89 @@ recognition:
   window_s: 1.0
   window_scales: [1.0, 1.5, 3.0]   # window mode scores 1, 1.5 and 3 s windows together (LOPO)
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+1.5+3 s
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, Student-t 10 / none / window 1+1.5+3 s
     figures:
-      take_accuracy: 0.9787
+      take_accuracy: 0.984
       takes: 188
-      take_right: 184
-      take_accuracy_raw: 0.9787
+      take_right: 185
+      take_accuracy_raw: 0.984
       worst_class: sneak2StepsLStart
-      window_accuracy: 0.8649
-      window_accuracy_thresholded: 0.8542
-      window_false_unknown: 0.0107
-      segment_accuracy: 0.8432
-      segments: 185
-      segment_take_accuracy: 0.9043
-      boundary_error_median_s: 0.2
-      segment_time_accuracy: 0.8212
-      true_boundaries: 164
-      boundary_within_0.5s: 0.8762
-      continuous_false_unknown: 0.0117
-      continuous_false_label: 0.9333
-      continuous_accuracy: 0.9001
-      continuous_accuracy_thresholded: 0.8904
-      continuous_segment_accuracy: 0.9515
-      continuous_segments: 165
-      continuous_segment_take_accuracy: 0.9362
-      continuous_boundary_error_median_s: 0.05
-      switching_segment_accuracy: 0.9695
-      switching_segments: 164
-      switching_segment_take_accuracy: 0.9521
-      switching_boundary_error_median_s: 0.0333
-      false_unknown_takes: 0.0053
-      false_label_takes: 0.9202
-      false_label_window: 0.9631
-    # each fold picks its window scales by its inner folds among the stage-4 windows
-    nested:
-      take_accuracy: 0.9787
-      takes: 188
-      take_right: 184
-      take_accuracy_raw: 0.9787
-      worst_class: sneak2StepsLStart
-      window_accuracy: 0.8573
-      window_accuracy_thresholded: 0.8486
+      window_accuracy: 0.867
+      window_accuracy_thresholded: 0.8558
       window_false_unknown: 0.0112
-      segment_accuracy: 0.8238
-      segments: 193
-      segment_take_accuracy: 0.9149
-      boundary_error_median_s: 0.2
-      segment_time_accuracy: 0.8076
+      segment_accuracy: 0.8421
+      segments: 190
+      segment_take_accuracy: 0.9202
+      boundary_error_median_s: 0.15
+      segment_time_accuracy: 0.8275
       true_boundaries: 164
-      boundary_within_0.5s: 0.895
-      continuous_false_unknown: 0.0117
-      continuous_false_label: 0.9333
-      continuous_accuracy: 0.9001
-      continuous_accuracy_thresholded: 0.8904
-      continuous_segment_accuracy: 0.9515
-      continuous_segments: 165
+      boundary_within_0.5s: 0.9003
+      continuous_false_unknown: 0.0122
+      continuous_false_label: 0.9359
+      continuous_accuracy: 0.9057
+      continuous_accuracy_thresholded: 0.895
+      continuous_segment_accuracy: 0.9458
+      continuous_segments: 166
       continuous_segment_take_accuracy: 0.9362
-      continuous_boundary_error_median_s: 0.05
-      switching_segment_accuracy: 0.9695
-      switching_segments: 164
-      switching_segment_take_accuracy: 0.9521
-      switching_boundary_error_median_s: 0.0333
+      continuous_boundary_error_median_s: 0.0333
+      switching_segment_accuracy: 0.949
+      switching_segments: 157
+      switching_segment_take_accuracy: 0.883
+      switching_boundary_error_median_s: 0.0667
       false_unknown_takes: 0.0053
-      false_label_takes: 0.9202
-      false_label_window: 0.9626
+      false_label_takes: 0.9043
+      false_label_window: 0.9646
+    # each fold picks by its inner folds among the stage-5 candidates and stage 4's windows
+    nested:
+      take_accuracy: 0.984
+      takes: 188
+      take_right: 185
+      take_accuracy_raw: 0.984
+      worst_class: sneak2StepsLStart
+      window_accuracy: 0.8685
+      window_accuracy_thresholded: 0.8568
+      window_false_unknown: 0.0117
+      segment_accuracy: 0.8377
+      segments: 191
+      segment_take_accuracy: 0.9309
+      boundary_error_median_s: 0.1667
+      segment_time_accuracy: 0.8274
+      true_boundaries: 164
+      boundary_within_0.5s: 0.9081
+      continuous_false_unknown: 0.0107
+      continuous_false_label: 0.9359
+      continuous_accuracy: 0.9037
+      continuous_accuracy_thresholded: 0.894
+      continuous_segment_accuracy: 0.9512
+      continuous_segments: 164
+      continuous_segment_take_accuracy: 0.9309
+      continuous_boundary_error_median_s: 0.05
+      switching_segment_accuracy: 0.956
+      switching_segments: 159
+      switching_segment_take_accuracy: 0.9043
+      switching_boundary_error_median_s: 0.0667
+      false_unknown_takes: 0.0053
+      false_label_takes: 0.9255
+      false_label_window: 0.9656
     candidates:
     - HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10
+    - HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, Student-t 10
+    - HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.67/0.8/1.25/1.5, Student-t 10
     windows:
-    - 1+2
     - 1+1.5+3
-    - 1+2+4
     iterations: 100
-    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 1+1.5+3 1+2+4 --cache
-      --jobs 2 (stage 4, session 10: window scales again for the segments-start models; shipped in
-      session 11, once core.bank scored three windows for less than two had cost)'
-    # stage 4: inner sums (take + window accuracy over the three folds' inner pairs)
+    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25 --windows 1+1.5+3 --cache --jobs 2
+      --merge <stage 4>, then the same with +x0.67,0.8,1.25,1.5 merged (stage 5, session 11: every take also
+      replayed faster and slower, train --speeds)'
+    # stage 5: inner sums (take + window accuracy over the three folds' inner pairs), window 1+1.5+3 s
+    stage_5_tempos:
+      inner_sum: {none: 5.286, x0.8/1.25: 5.343, x0.67/0.8/1.25/1.5: 5.300}
+      outer:
+        none: {takes: 184, window: 0.865, switching_segments: 0.970, continuous: 0.900, sneak: 6/9}
+        x0.8/1.25: {takes: 185, window: 0.867, switching_segments: 0.949, continuous: 0.906, sneak: 6/9}
+        x0.67/0.8/1.25/1.5: {takes: 184, window: 0.884, switching_segments: 0.953, continuous: 0.888, sneak: 6/9}
+    # stage 4 (session 10): window scales again for the segments-start models, no tempos; shipped
+    # in session 11, once core.bank scored three windows for less than two had cost
     stage_4_windows:
       inner_sum: {1+2: 5.267, 1+1.5+3: 5.286, 1+2+4: 5.261}
     # stage 2 (session 6): window scales for the setting stage 1 chose, random EM starts
@@ -119,29 +128,29 @@ recognition:
         1, session 5)'
     # segment mode with boundaries: switching and continuous mode: their parameters chosen on
     # each fold's inner folds over lopo.CONTINUOUS_GRID, which since session 7 holds an
-    # end-state hazard (end_switch) and switch 1e-5; run at --windows 1+2 (the continuous_*
-    # and switching_* figures above come from that run)
+    # end-state hazard (end_switch) and switch 1e-5 (the figures of the chosen setting, stage 5;
+    # neither mode depends on the window scales)
     segment_switching:
-      switching_segment_accuracy: 0.9695
-      switching_segments: 164
-      switching_segment_take_accuracy: 0.9521
-      switching_boundary_error_median_s: 0.0333
+      switching_segment_accuracy: 0.949
+      switching_segments: 157
+      switching_segment_take_accuracy: 0.883
+      switching_boundary_error_median_s: 0.0667
       parameters_by_fold:
         bd:
-          switch: 0.0001
-          scale: 0.03
+          switch: 0.001
+          scale: 0.01
           entry: start
-          end_switch: 0.001
+          end_switch: 0.01
         bk:
-          switch: 1.0e-05
+          switch: 0.0001
           scale: 0.03
           entry: start
           end_switch: 0.01
         dg:
-          switch: 0.0001
-          scale: 0.03
+          switch: 0.01
+          scale: 0.01
           entry: start
-          end_switch: 0.001
+          end_switch: null
       continuous_by_fold:
         bd:
           switch: 1.0e-05

@@ -4,17 +4,18 @@ format: fhmm_ros-motion-library
 schema_version: 1
 description: 'Default fhmm_ros library: one HMM (20 left-to-right states) per HDM05 class, all takes
   of actors bd, bk, dg at 30 Hz, 100 EM iterations, variance floor 0.03 rad^2, observing joint positions
-  and velocities (over 4 frames, x 0.2 s), EM started from equal runs of each take, recognition scoring
-  each joint by a Student-t of 10 degrees of freedom, seed 0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
+  and velocities (over 4 frames, x 0.2 s), each take also replayed at x0.8/1.25 speed, EM started from
+  equal runs of each take, recognition scoring each joint by a Student-t of 10 degrees of freedom, seed
+  0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
 attribution: ATTRIBUTION.md
 recognition:
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -20.89668190014205, window: -28.793044678767163, continuous: -35.14883882361193}
+  threshold: {segment: -21.99279682278541, window: -28.726061515504092, continuous: -35.8552319334982}
   lag_s: 0.75
-  continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
-  segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.001}
+  continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
+  segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
   normaliser: none
   window_s: 1.0
   window_scales: [1.0, 1.5, 3.0]
@@ -23,33 +24,43 @@ recognition:
     scores of the folds trained on all but one performer
   train_arguments: [--model, hmm, --states, '20', --iterations, '100', --seed, '0', --topology, left-to-right,
     --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2', --emission-dof,
-    '10', --init, segments]
+    '10', --init, segments, --speeds, '0.8', '1.25']
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10 / none / window 1+1.5+3 s
-    figures: {take_accuracy: 0.9787, takes: 188, take_right: 184, take_accuracy_raw: 0.9787, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8649, window_accuracy_thresholded: 0.8542, window_false_unknown: 0.0107, segment_accuracy: 0.8432,
-      segments: 185, segment_take_accuracy: 0.9043, boundary_error_median_s: 0.2, segment_time_accuracy: 0.8212,
-      true_boundaries: 164, boundary_within_0.5s: 0.8762, continuous_false_unknown: 0.0117, continuous_false_label: 0.9333,
-      continuous_accuracy: 0.9001, continuous_accuracy_thresholded: 0.8904, continuous_segment_accuracy: 0.9515,
-      continuous_segments: 165, continuous_segment_take_accuracy: 0.9362, continuous_boundary_error_median_s: 0.05,
-      switching_segment_accuracy: 0.9695, switching_segments: 164, switching_segment_take_accuracy: 0.9521,
-      switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0053, false_label_takes: 0.9202,
-      false_label_window: 0.9631}
-    nested: {take_accuracy: 0.9787, takes: 188, take_right: 184, take_accuracy_raw: 0.9787, worst_class: sneak2StepsLStart,
-      window_accuracy: 0.8573, window_accuracy_thresholded: 0.8486, window_false_unknown: 0.0112, segment_accuracy: 0.8238,
-      segments: 193, segment_take_accuracy: 0.9149, boundary_error_median_s: 0.2, segment_time_accuracy: 0.8076,
-      true_boundaries: 164, boundary_within_0.5s: 0.895, continuous_false_unknown: 0.0117, continuous_false_label: 0.9333,
-      continuous_accuracy: 0.9001, continuous_accuracy_thresholded: 0.8904, continuous_segment_accuracy: 0.9515,
-      continuous_segments: 165, continuous_segment_take_accuracy: 0.9362, continuous_boundary_error_median_s: 0.05,
-      switching_segment_accuracy: 0.9695, switching_segments: 164, switching_segment_take_accuracy: 0.9521,
-      switching_boundary_error_median_s: 0.0333, false_unknown_takes: 0.0053, false_label_takes: 0.9202,
-      false_label_window: 0.9626}
-    candidates: ['HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10']
-    windows: [1+2, 1+1.5+3, 1+2+4]
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, Student-t 10 / none
+      / window 1+1.5+3 s
+    figures: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.867, window_accuracy_thresholded: 0.8558, window_false_unknown: 0.0112, segment_accuracy: 0.8421,
+      segments: 190, segment_take_accuracy: 0.9202, boundary_error_median_s: 0.15, segment_time_accuracy: 0.8275,
+      true_boundaries: 164, boundary_within_0.5s: 0.9003, continuous_false_unknown: 0.0122, continuous_false_label: 0.9359,
+      continuous_accuracy: 0.9057, continuous_accuracy_thresholded: 0.895, continuous_segment_accuracy: 0.9458,
+      continuous_segments: 166, continuous_segment_take_accuracy: 0.9362, continuous_boundary_error_median_s: 0.0333,
+      switching_segment_accuracy: 0.949, switching_segments: 157, switching_segment_take_accuracy: 0.883,
+      switching_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0053, false_label_takes: 0.9043,
+      false_label_window: 0.9646}
+    nested: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
+      window_accuracy: 0.8685, window_accuracy_thresholded: 0.8568, window_false_unknown: 0.0117, segment_accuracy: 0.8377,
+      segments: 191, segment_take_accuracy: 0.9309, boundary_error_median_s: 0.1667, segment_time_accuracy: 0.8274,
+      true_boundaries: 164, boundary_within_0.5s: 0.9081, continuous_false_unknown: 0.0107, continuous_false_label: 0.9359,
+      continuous_accuracy: 0.9037, continuous_accuracy_thresholded: 0.894, continuous_segment_accuracy: 0.9512,
+      continuous_segments: 164, continuous_segment_take_accuracy: 0.9309, continuous_boundary_error_median_s: 0.05,
+      switching_segment_accuracy: 0.956, switching_segments: 159, switching_segment_take_accuracy: 0.9043,
+      switching_boundary_error_median_s: 0.0667, false_unknown_takes: 0.0053, false_label_takes: 0.9255,
+      false_label_window: 0.9656}
+    candidates: ['HMM-20 floor 0.03 + velocity 4x0.2, segments init, Student-t 10', 'HMM-20 floor 0.03
+        + velocity 4x0.2, segments init, tempos x0.8/1.25, Student-t 10', 'HMM-20 floor 0.03 + velocity
+        4x0.2, segments init, tempos x0.67/0.8/1.25/1.5, Student-t 10']
+    windows: [1+1.5+3]
     iterations: 100
-    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg --windows 1+2 1+1.5+3 1+2+4 --cache
-      --jobs 2 (stage 4, session 10: window scales again for the segments-start models; shipped in session
-      11, once core.bank scored three windows for less than two had cost)'
+    command: 'evaluate_lopo --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25 --windows 1+1.5+3 --cache
+      --jobs 2 --merge <stage 4>, then the same with +x0.67,0.8,1.25,1.5 merged (stage 5, session 11:
+      every take also replayed faster and slower, train --speeds)'
+    stage_5_tempos:
+      inner_sum: {none: 5.286, x0.8/1.25: 5.343, x0.67/0.8/1.25/1.5: 5.3}
+      outer:
+        none: {takes: 184, window: 0.865, switching_segments: 0.97, continuous: 0.9, sneak: 6/9}
+        x0.8/1.25: {takes: 185, window: 0.867, switching_segments: 0.949, continuous: 0.906, sneak: 6/9}
+        x0.67/0.8/1.25/1.5: {takes: 184, window: 0.884, switching_segments: 0.953, continuous: 0.888,
+          sneak: 6/9}
     stage_4_windows:
       inner_sum: {1+2: 5.267, 1+1.5+3: 5.286, 1+2+4: 5.261}
     stage_2_windows:
@@ -60,14 +71,14 @@ recognition:
         added (stage 2, session 6: window scales for the setting that stage 1 chose among 17 candidates
         at window 1, session 5)'
     segment_switching:
-      switching_segment_accuracy: 0.9695
-      switching_segments: 164
-      switching_segment_take_accuracy: 0.9521
-      switching_boundary_error_median_s: 0.0333
+      switching_segment_accuracy: 0.949
+      switching_segments: 157
+      switching_segment_take_accuracy: 0.883
+      switching_boundary_error_median_s: 0.0667
       parameters_by_fold:
-        bd: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.001}
-        bk: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
-        dg: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.001}
+        bd: {switch: 0.001, scale: 0.01, entry: start, end_switch: 0.01}
+        bk: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
+        dg: {switch: 0.01, scale: 0.01, entry: start, end_switch: null}
       continuous_by_fold:
         bd: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
         bk: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
@@ -111,7 +122,7 @@ recognition:
 models:
 - label: depositFloorR
   file: depositFloorR.npz
-  sha256: 4fe33fb3703ea300080370b8382a3dc496e33315cca2997a5a71618e831537ba
+  sha256: df814d5299850800207e94380b40eae2cd4cf150ba806c33851bd4e0f0d68c35
   type: hmm
   chains: 1
   states: 20
@@ -139,20 +150,21 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 30610.39354973549
-    final_log_likelihood_per_frame: 19.11954625217707
+    final_log_likelihood: 31345.5990847614
+    final_log_likelihood_per_frame: 19.57876270128757
     durations: {mean_frames: 88.94444444444444, std_frames: 14.99063493660189, min_frames: 64.0, max_frames: 116.0,
       mean_s: 2.964814814814815, std_s: 0.499687831220063, min_s: 2.1333333333333333, max_s: 3.8666666666666667,
       n_takes: 18}
     end_states:
-    - [16, 0.114378]
-    - [17, 0.218941]
-    - [18, 0.333347]
-    - [19, 0.333334]
+    - [16, 0.112868]
+    - [17, 0.273495]
+    - [18, 0.2803]
+    - [19, 0.333337]
 - label: elbowToKnee1RepsLelbowStart
   file: elbowToKnee1RepsLelbowStart.npz
-  sha256: e6953fa3c4ec5f0dcf375a1b759d6d4cc08d7c4b82358d2f223e1c6bd4e1b37d
+  sha256: 0a69cf302cc0de1aa7dfb89be29f79995f4022f80cad17981af5b24860485b3b
   type: hmm
   chains: 1
   states: 20
@@ -183,20 +195,21 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 12394.106750670806
-    final_log_likelihood_per_frame: 18.307395495820984
+    final_log_likelihood: 12608.146865792693
+    final_log_likelihood_per_frame: 18.623555193194523
     durations: {mean_frames: 37.611111111111114, std_frames: 7.910182529772684, min_frames: 25.0, max_frames: 49.0,
       mean_s: 1.2537037037037038, std_s: 0.2636727509924228, min_s: 0.8333333333333334, max_s: 1.6333333333333333,
       n_takes: 18}
     end_states:
-    - [16, 0.111075]
-    - [17, 0.27795]
-    - [18, 0.222259]
-    - [19, 0.388716]
+    - [16, 0.181947]
+    - [17, 0.277769]
+    - [18, 0.373608]
+    - [19, 0.166675]
 - label: grabHighR
   file: grabHighR.npz
-  sha256: f897992bdff6544d8dd189f4a713b65f6aad97da5954d33baa1c6cd5ade730c7
+  sha256: 9090eddfba6807bd464ba0d7e5bb7f887ca2071364507c82af69ceb9710ea739
   type: hmm
   chains: 1
   states: 20
@@ -223,20 +236,21 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 22840.887448761947
-    final_log_likelihood_per_frame: 23.378595136910896
+    final_log_likelihood: 22710.368090803862
+    final_log_likelihood_per_frame: 23.245003163565876
     durations: {mean_frames: 61.0625, std_frames: 9.343906771260082, min_frames: 43.0, max_frames: 85.0,
       mean_s: 2.035416666666667, std_s: 0.31146355904200274, min_s: 1.4333333333333333, max_s: 2.8333333333333335,
       n_takes: 16}
     end_states:
     - [16, 0.0625]
-    - [17, 0.187487]
-    - [18, 0.499987]
-    - [19, 0.250026]
+    - [17, 0.187496]
+    - [18, 0.49999]
+    - [19, 0.250014]
 - label: hopBothLegs1hops
   file: hopBothLegs1hops.npz
-  sha256: a571f7aedb44a1c641e6b62ab7233ae65159b7ff81137f6e3a3f202e36e70618
+  sha256: 128b5c715476b5409dcc64c4b2323bb1d67bbc0347a7017080e55628a5f3c6c5
   type: hmm
   chains: 1
   states: 20
@@ -269,20 +283,21 @@ models:
     skipped_short_takes: [HDM_bd_hopBothLegs1hops_005_120.amc, HDM_bk_hopBothLegs1hops_020_120.amc, HDM_dg_hopBothLegs1hops_026_120.amc,
       HDM_dg_hopBothLegs1hops_029_120.amc]
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 6521.428094376046
-    final_log_likelihood_per_frame: 9.866003168496288
+    final_log_likelihood: 6217.770081585868
+    final_log_likelihood_per_frame: 9.406611318586789
     durations: {mean_frames: 25.423076923076923, std_frames: 4.970474957363244, min_frames: 20.0, max_frames: 38.0,
       mean_s: 0.8474358974358974, std_s: 0.1656824985787748, min_s: 0.6666666666666666, max_s: 1.2666666666666666,
       n_takes: 26}
     end_states:
     - [16, 0.038462]
-    - [17, 0.461529]
+    - [17, 0.42244]
     - [18, 0.115385]
-    - [19, 0.384625]
+    - [19, 0.423713]
 - label: jogLeftCircle4StepsRstart
   file: jogLeftCircle4StepsRstart.npz
-  sha256: 9115729e29ca6bfea5ecca1e652bd64d6f9c4e8a190c9c06824c0cae9a009250
+  sha256: 48bcf150f70c03534c94513a5ae8c1aed61b7e12773716a146a21ed00ba76a97
   type: hmm
   chains: 1
   states: 20
@@ -308,9 +323,10 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 11494.007867160839
-    final_log_likelihood_per_frame: 18.39041258745734
+    final_log_likelihood: 11504.87831016403
+    final_log_likelihood_per_frame: 18.407805296262445
     durations: {mean_frames: 62.5, std_frames: 7.736278174936576, min_frames: 50.0, max_frames: 76.0,
       mean_s: 2.0833333333333335, std_s: 0.25787593916455254, min_s: 1.6666666666666667, max_s: 2.533333333333333,
       n_takes: 10}
@@ -318,7 +334,7 @@ models:
     - [19, 1.0]
 - label: kickLFront1Reps
   file: kickLFront1Reps.npz
-  sha256: 1dc89e52fe6ab616bcde47c3d97270e866c791251cedbc2a36c003d72f9622ed
+  sha256: 1bdd7b52bdbc1712961ad4cac70e2096018f4b2c18dee7d7536cf15abf9cf215
   type: hmm
   chains: 1
   states: 20
@@ -346,20 +362,21 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 8882.16026962814
-    final_log_likelihood_per_frame: 9.035768331259552
+    final_log_likelihood: 8625.438266877325
+    final_log_likelihood_per_frame: 8.774606578715488
     durations: {mean_frames: 54.611111111111114, std_frames: 12.702313388989376, min_frames: 33.0, max_frames: 90.0,
       mean_s: 1.8203703703703704, std_s: 0.42341044629964586, min_s: 1.1, max_s: 3.0, n_takes: 18}
     end_states:
-    - [14, 0.111151]
-    - [16, 0.111111]
-    - [17, 0.333333]
+    - [15, 0.108296]
+    - [16, 0.166667]
+    - [17, 0.336144]
     - [18, 0.111111]
-    - [19, 0.333293]
+    - [19, 0.277782]
 - label: lieDownFloor
   file: lieDownFloor.npz
-  sha256: ec23894fe85cceb95fec7bef535eb8545a74e9ff7c0bfe8579822057822eb6dd
+  sha256: ebb9f1bff462fdf8caaceef8cd4453e548691a913903b651701e4a05d8a1f770
   type: hmm
   chains: 1
   states: 20
@@ -386,20 +403,21 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 36384.08387865501
-    final_log_likelihood_per_frame: 14.736364470901178
+    final_log_likelihood: 36474.28270743929
+    final_log_likelihood_per_frame: 14.772897005848234
     durations: {mean_frames: 176.35714285714286, std_frames: 36.22668145137768, min_frames: 116.0, max_frames: 226.0,
       mean_s: 5.878571428571429, std_s: 1.207556048379256, min_s: 3.8666666666666667, max_s: 7.533333333333333,
       n_takes: 14}
     end_states:
-    - [13, 0.071428]
-    - [16, 0.285714]
+    - [14, 0.071429]
+    - [17, 0.285714]
     - [18, 0.357143]
     - [19, 0.285714]
 - label: rotateArmsBothBackward1Reps
   file: rotateArmsBothBackward1Reps.npz
-  sha256: 9d85a09eee924777b7bb65102c8ffd1e1a6fea6274739781ab25210b60028830
+  sha256: 9e8d85b593ed8403012ecb521dadd3c97e592a3e21a69d6edc90e13dd3c355be
   type: hmm
   chains: 1
   states: 20
@@ -426,18 +444,19 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 5898.275468045333
-    final_log_likelihood_per_frame: 22.341952530474746
+    final_log_likelihood: 5728.053367930945
+    final_log_likelihood_per_frame: 21.697171848223274
     durations: {mean_frames: 26.4, std_frames: 4.882622246293481, min_frames: 22.0, max_frames: 36.0,
       mean_s: 0.88, std_s: 0.16275407487644938, min_s: 0.7333333333333333, max_s: 1.2, n_takes: 10}
     end_states:
-    - [17, 0.100009]
-    - [18, 0.599991]
-    - [19, 0.3]
+    - [17, 0.4]
+    - [18, 0.2]
+    - [19, 0.4]
 - label: sneak2StepsLStart
   file: sneak2StepsLStart.npz
-  sha256: 8c345fb7fdbd2c54e0d1ae157691165341e3c033780abfdfb1d3c435b1225ae4
+  sha256: 4d9932defff546ec0d3a1111ad44d49a36cc7f8388fd9af67620b561be4b2b4a
   type: hmm
   chains: 1
   states: 20
@@ -462,9 +481,10 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 14679.940433707166
-    final_log_likelihood_per_frame: 25.664231527460082
+    final_log_likelihood: 14768.507464771676
+    final_log_likelihood_per_frame: 25.819068994356076
     durations: {mean_frames: 63.55555555555556, std_frames: 7.7618885318102135, min_frames: 54.0, max_frames: 77.0,
       mean_s: 2.1185185185185187, std_s: 0.25872961772700714, min_s: 1.8, max_s: 2.566666666666667, n_takes: 9}
     end_states:
@@ -472,7 +492,7 @@ models:
     - [19, 0.444444]
 - label: squat1Reps
   file: squat1Reps.npz
-  sha256: a697dedcd1fd20387b919be3454c0269cb83236869fa096dae80e4be3f9ae30a
+  sha256: 9a72380c88c04d07520b277ce0a4acda3390971f5fdfa5e3112eaa1416d342e8
   type: hmm
   chains: 1
   states: 20
@@ -504,18 +524,19 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 32127.946619510814
-    final_log_likelihood_per_frame: 20.714343403939917
+    final_log_likelihood: 31895.090046496935
+    final_log_likelihood_per_frame: 20.564210216954827
     durations: {mean_frames: 43.083333333333336, std_frames: 4.757304325397361, min_frames: 34.0, max_frames: 54.0,
       mean_s: 1.4361111111111111, std_s: 0.1585768108465787, min_s: 1.1333333333333333, max_s: 1.8, n_takes: 36}
     end_states:
-    - [17, 0.32248]
-    - [18, 0.333333]
-    - [19, 0.344187]
+    - [17, 0.331924]
+    - [18, 0.333264]
+    - [19, 0.334812]
 - label: throwBasketball
   file: throwBasketball.npz
-  sha256: 100fd89bbe65dd10d0bf9ce4fe1cb3740144ba75170cec0728b83c78b1bdba25
+  sha256: 89ac8a9046371801ef9ea242e305fcaf053290122d14bbb24348bdb9d6508021
   type: hmm
   chains: 1
   states: 20
@@ -540,13 +561,15 @@ models:
     seed: 0
     trainer: fhmm_ros.tools.train
     min_covar: 0.03
+    speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 13801.958764812542
-    final_log_likelihood_per_frame: 16.85220850404462
+    final_log_likelihood: 13608.629952965777
+    final_log_likelihood_per_frame: 16.616153788725004
     durations: {mean_frames: 91.0, std_frames: 18.55322673343433, min_frames: 71.0, max_frames: 121.0,
       mean_s: 3.033333333333333, std_s: 0.6184408911144776, min_s: 2.3666666666666667, max_s: 4.033333333333333,
       n_takes: 9}
     end_states:
     - [15, 0.111111]
-    - [18, 0.333333]
-    - [19, 0.555556]
+    - [16, 0.111111]
+    - [18, 0.333328]
+    - [19, 0.44445]
