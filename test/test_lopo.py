@@ -302,8 +302,12 @@ def test_the_switching_grid_picks_the_same_on_two_processes_as_on_one(fold):
     one = lopo.choose_continuous(folds, zero, 1.0, grid=grid)
     two = lopo.choose_continuous(folds, zero, 1.0, grid=grid, jobs=2)
     assert one[0] == two[0] and np.array_equal(one[1], two[1])
-    assert lopo.choose_switching(folds, zero, 1.0, grid=grid) == lopo.choose_switching(
-        folds, zero, 1.0, grid=grid, jobs=2)
+    picked, value = lopo.choose_switching(folds, zero, 1.0, grid=grid)
+    assert (picked, value) == lopo.choose_switching(folds, zero, 1.0, grid=grid, jobs=2)
+    figures = lopo.segment_figures(lopo.run_stream(lib, folds[0]['takes'], 'segment', zero,
+                                                   -math.inf, 1.0, 0, boundaries='switching',
+                                                   **picked))
+    assert value == figures['segment_accuracy'] + figures['take_accuracy']   # the pick's own
 
 
 @pytest.mark.slow
@@ -421,6 +425,8 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
         assert r['continuous_parameters']['switch'] in lopo.CONTINUOUS_GRID['switch']
         assert r['continuous_parameters']['end_switch'] in lopo.CONTINUOUS_GRID['end_switch']
         assert r['segment_switching_parameters'] in list(lopo.grid_points())
+        assert 0.0 <= r['inner_switching'] <= 2.0 and set(r['inner']) == {
+            'take_accuracy', 'window_accuracy'}          # the choice rule's figures only
     assert 'continuous' in text and 'segment (switching)' in text
     with pytest.raises(ValueError, match='not the calibrated'):   # other settings
         lopo.write_calibration(fold['lib'].path, takes, chosen, window_s=1.0, cache=cache)

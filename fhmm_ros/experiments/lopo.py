@@ -550,9 +550,10 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1):
         lags[share * base] = float(np.mean([g['segment_accuracy'] + g['take_accuracy']
                                             for g in figures]))
     continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed, jobs=jobs)
+    switching, switching_value = choose_switching(folds, offsets, window_s, seed, jobs=jobs)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'continuous': continuous,
-            'segment_switching': choose_switching(folds, offsets, window_s, seed, jobs=jobs),
+            'segment_switching': switching, 'segment_switching_value': switching_value,
             'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best),
                           'continuous': _threshold(continuous_best)},
             'by_quantile': {q: {'segment': _threshold(seg_best, q),
@@ -630,8 +631,9 @@ def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None, jobs=1):
     """
     Pick segment mode's switching-boundary parameters by the held-out folds' segment figures.
 
-    Returns {'switch', 'scale', 'entry', 'end_switch'}: the best mean of segment accuracy plus take
-    accuracy (as the label boundaries' lag is chosen); ties keep the first of the grid.
+    Returns ({'switch', 'scale', 'entry', 'end_switch'}, its value): the best mean over the
+    folds of segment accuracy plus take accuracy (as the label boundaries' lag is chosen; 0 to
+    2); ties keep the first of the grid.
     """
     points, values = _grid(folds, offsets, window_s, seed, grid, 'switching', jobs)
     best, best_value = None, -1.0
@@ -639,7 +641,7 @@ def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None, jobs=1):
         value = float(np.mean([values[i, j] for j in range(len(folds))]))
         if value > best_value:
             best, best_value = params, value
-    return best
+    return best, best_value
 
 
 # -- one outer fold ---------------------------------------------------------------------------
@@ -779,6 +781,8 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
                     result = evaluate_outer(lib, test, calib, window_s, seed)
                     result['inner'] = {'take_accuracy': calib['crossfit_accuracy'],
                                        'window_accuracy': inner_window}
+                    # recorded beside the choice rule's figures, not summed into them
+                    result['inner_switching'] = calib['segment_switching_value']
                     result['threshold'] = calib['threshold']
                     result['lag_s'] = calib['lag_s']
                     result['offsets'] = dict(zip(lib.labels, map(float, calib['offsets'])))
