@@ -402,12 +402,19 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     assert '(chosen)' in text and 'Nested picks' in text
     chosen = tiny[[s.name in report['choice'] for s in tiny].index(True)]
     lib = lopo.train_models(takes, chosen, tmp_path / 'all')
-    record = lopo.write_calibration(lib.path, takes, chosen, window_s=1.0, cache=cache)
+    record = lopo.write_calibration(lib.path, takes, chosen, window_s=1.0, cache=cache,
+                                    label_map=True)
     back = load_library(lib.path)
     assert back.records[RECORD]['threshold'] == record['threshold']
     assert [m.label for m in back] == [m.label for m in lib]      # models untouched
     engine = StreamRecognizer(back, mode='window', window_s=1.0)
     assert engine.threshold == record['threshold']['window'] > -math.inf
+    # a label map fitted on the three folds' held-out windows, kept only if it beats the
+    # argmax cross-fitted over them; window mode then decides by it
+    fig = record['window_map_figures']
+    assert fig['penalty'] in lopo.MAP_PENALTIES and 0.0 <= fig['crossfit_accuracy'] <= 1.0
+    assert fig['kept'] == (fig['crossfit_accuracy'] > fig['unmapped_accuracy'])
+    assert ('window_map' in record) == fig['kept'] == (engine.label_map is not None)
     cont = StreamRecognizer(back, mode='continuous', window_s=1.0)   # chosen on held-out folds
     assert cont.continuous == record['continuous'] and set(record['continuous']) == {
         'switch', 'scale', 'entry', 'end_switch'}
@@ -425,6 +432,7 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
         assert r['continuous_parameters']['switch'] in lopo.CONTINUOUS_GRID['switch']
         assert r['continuous_parameters']['end_switch'] in lopo.CONTINUOUS_GRID['end_switch']
         assert r['segment_switching_parameters'] in list(lopo.grid_points())
+        assert r['window_map'] is None and 'window_unmapped' not in r   # no label map asked
         assert 0.0 <= r['inner_switching'] <= 2.0 and set(r['inner']) == {
             'take_accuracy', 'window_accuracy'}          # the choice rule's figures only
     assert 'continuous' in text and 'segment (switching)' in text
@@ -452,3 +460,27 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')
     with pytest.raises(ValueError, match='labels'):
         lopo.write_calibration(others.path, takes, chosen, window_s=1.0, cache=cache)
+
+
+def test_a_label_map_is_kept_only_where_it_beats_the_argmax_across_folds():
+    rng = np.random.default_rng(5)
+    labels = ('a', 'b', 'c')
+
+    def fold(biased):
+        truth = rng.integers(0, 3, 300)
+        scores = rng.normal(0.0, 1.0, (300, 3))
+        scores[np.arange(300), truth] += 2.0
+        if biased:       # every fold: model c wins class a's windows
+            a = truth == 0
+            scores[a, 2] = scores[a, 0] + 1.0
+        return scores, truth
+
+    helped = lopo.choose_label_map(labels, [fold(True) for _ in range(3)])
+    assert helped['kept'] and helped['crossfit_accuracy'] > helped['unmapped_accuracy']
+    assert helped['penalty'] in lopo.MAP_PENALTIES
+    assert sorted(helped['map'].labels) == sorted(labels)
+    # no bias to learn: a map cannot beat the argmax of scores that are already right
+    plain = lopo.choose_label_map(labels, [fold(False) for _ in range(3)])
+    assert plain['unmapped_accuracy'] > 0.8
+    one = lopo.choose_label_map(labels, [fold(True)])     # nothing to cross-fit on
+    assert not one['kept'] and math.isnan(one['crossfit_accuracy'])

@@ -292,3 +292,37 @@ def test_switching_boundaries_take_the_librarys_segment_record_else_its_continuo
         assert engine.continuous == {**expected, 'end_switch': None}
         assert StreamRecognizer(cal, mode='continuous').continuous == {
             **both['continuous'], 'end_switch': None}
+
+
+def test_a_window_label_map_decides_the_winner_and_its_probabilities_the_posterior(lib):
+    from fhmm_ros.core.label_map import LabelMap
+    X = wave(2.0, 45, np.random.default_rng(20))
+    plain = StreamRecognizer(lib, mode='window', window_s=1.0)
+    feed(plain, X)
+    assert plain.current().best == 'fast' and plain.label_map is None
+    # a map whose bias outweighs any score difference turns every window into 'slow'
+    swap = LabelMap(('fast', 'slow'), np.eye(2), np.array([0.0, 1e6]))
+    mapped = Library(list(lib), records={'recognition': {'window_map': swap.record(),
+                                                         'threshold': {'window': -1e9}}})
+    engine = StreamRecognizer(mapped, mode='window', window_s=1.0)
+    feed(engine, X)
+    r, p = engine.current(), plain.current()
+    assert r.best == 'slow' and r.label == 'slow' and r.winner == lib.labels.index('slow')
+    np.testing.assert_array_equal(r.scores, p.scores)       # the scores are unchanged
+    np.testing.assert_allclose(r.posterior, swap.for_labels(lib.labels).probabilities(
+        r.scores))
+    assert r.best_score == r.scores[lib.labels.index('slow')]
+    # the threshold applies to the map's winner's score
+    strict = StreamRecognizer(mapped, mode='window', window_s=1.0,
+                              threshold=float(r.scores[lib.labels.index('slow')]) + 1e-9)
+    feed(strict, X)
+    assert strict.current().label == 'unknown'
+    # off on request, in the other modes, and for a library with other labels
+    off = StreamRecognizer(mapped, mode='window', window_s=1.0, label_map=False)
+    assert off.label_map is None
+    assert StreamRecognizer(mapped, mode='segment').label_map is None
+    other = LabelMap(('fast', 'jump'), np.eye(2), np.zeros(2))
+    stale = Library(list(lib), records={'recognition': {'window_map': other.record()}})
+    assert StreamRecognizer(stale, mode='window').label_map is None
+    with pytest.raises(ValueError, match='label_map'):
+        StreamRecognizer(lib, mode='window', label_map=other)

@@ -130,3 +130,30 @@ def test_window_label_changes_are_logged_at_most_once_per_period(node):
     assert probe.wait_for(lambda: len(set(probe.labels)) >= 2)     # the label has changed
     window_lines = [t for t in lines.info_lines if t.startswith('window ')]
     assert len(window_lines) == 1
+
+
+@pytest.fixture(scope='module')
+def mapped_dir(tmp_path_factory):
+    from fhmm_ros.core.label_map import LabelMap
+    folder = tmp_path_factory.mktemp('mapped') / 'lib'
+    shutil.copytree(default_library_path(), folder)
+    k = len(LIB.labels)
+    label_map = LabelMap(LIB.labels, np.eye(k), np.arange(k, dtype=float))
+    add_models(folder, [], records={RECORD: {**RECORD_VALUES,
+                                             'window_map': label_map.record()}})
+    return folder
+
+
+@pytest.mark.parametrize('use', [True, False])
+def test_window_mode_labels_by_the_librarys_map_unless_told(ros, mapped_dir, use):  # noqa: F811
+    from fhmm_ros.nodes.recognizer import Recognizer
+    node = Recognizer(parameter_overrides=[Parameter('models_dir', value=str(mapped_dir)),
+                                           Parameter('label_map', value=use)])
+    try:
+        if use:
+            np.testing.assert_array_equal(node.engine.label_map.bias, np.arange(len(LIB)))
+            assert node.engine.label_map.labels == tuple(LIB.labels)
+        else:
+            assert node.engine.label_map is None
+    finally:
+        node.destroy_node()

@@ -31,6 +31,12 @@ without them, where its transitions end: a left-to-right chain's last state, any
 another chain; durations.stored_or_final_end_weights), switch the hazard elsewhere
 (core/continuous.py): a motion is not cut before its model has played it.
 
+Label map: in window mode, a library whose calibration holds a 'window_map' (a
+core.label_map.LabelMap over its labels, fitted on LOPO held-out windows) labels each window
+by the map's argmax over the calibrated scores; the posterior is then the map's
+probabilities and the threshold applies to the winner's calibrated score. label_map=False
+turns it off; a LabelMap given is used instead of the library's.
+
 Window scales: the window (and the 'labels' boundary window) may be scored over several
 lengths at once, window_scales x window_s (e.g. 1 and 2): a model's score is the mean over
 them of its log-likelihood per frame, so the last window_s decides most and the longer ones
@@ -56,6 +62,7 @@ from fhmm_ros.core.bank import BankScorer, MultiWindowScorer
 from fhmm_ros.core.continuous import ContinuousScorer
 from fhmm_ros.core.durations import stored_or_final_end_weights
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.label_map import LabelMap
 import numpy as np
 
 UNKNOWN = 'unknown'
@@ -125,6 +132,15 @@ def library_window_scales(library):
     return tuple(float(s) for s in record.get('window_scales') or (1.0,))
 
 
+def library_label_map(library):
+    """Return the library's window LabelMap (record 'window_map'), None if absent or stale."""
+    record = dict(getattr(library, 'records', {}).get(RECORD) or {})
+    given = record.get('window_map')
+    if not given:
+        return None
+    return LabelMap.from_record(given).for_labels(library.labels)
+
+
 def continuous_settings(library, key='continuous'):
     """
     Return a switching filter's {'switch', 'scale', 'entry', 'end_switch'}, else defaults.
@@ -137,16 +153,27 @@ def continuous_settings(library, key='continuous'):
     return {**CONTINUOUS_DEFAULTS, **dict(own or {})}
 
 
-def decide(labels, log_p, frames, threshold, stamp, offsets=None, start=None):
-    """Turn total log-likelihoods over `frames` frames into a Recognition."""
+def decide(labels, log_p, frames, threshold, stamp, offsets=None, start=None, label_map=None):
+    """
+    Turn total log-likelihoods over `frames` frames into a Recognition.
+
+    label_map (a LabelMap over labels): the winner is its argmax and the posterior its
+    probabilities; else the argmax of the calibrated scores and the models' posterior with
+    equal priors. Either way the threshold applies to the winner's calibrated score.
+    """
     per_frame = np.asarray(log_p, dtype=float) / max(int(frames), 1)
     scores = per_frame if offsets is None else per_frame + offsets
-    shifted = np.exp(np.asarray(log_p, dtype=float) - np.max(log_p))
-    posterior = shifted / shifted.sum()
-    best = int(np.argmax(scores))
+    if label_map is None:
+        shifted = np.exp(np.asarray(log_p, dtype=float) - np.max(log_p))
+        posterior = shifted / shifted.sum()
+        best = int(np.argmax(scores))
+    else:
+        posterior = label_map.probabilities(scores)
+        best = int(np.argmax(posterior))
     label = labels[best] if scores[best] >= threshold else UNKNOWN
     return Recognition(tuple(labels), per_frame, posterior, int(frames), label, float(stamp),
-                       scores, None if start is None else float(start))
+                       scores, None if start is None else float(start),
+                       winner=None if label_map is None else best)
 
 
 class StreamRecognizer:
@@ -172,7 +199,7 @@ class StreamRecognizer:
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
                  min_duration_s=0.5, threshold=None, offsets=None, boundaries='gap',
                  hold_s=0.3, lag_s=None, switch=None, scale=None, entry=None,
-                 window_scales=None, end_switch=None):
+                 window_scales=None, end_switch=None, label_map=None):
         if mode not in MODES:
             raise ValueError(f'mode must be one of {MODES}, got {mode!r}')
         if boundaries not in BOUNDARIES:
@@ -199,6 +226,15 @@ class StreamRecognizer:
                              f'{self.window_scales!r}')
         windows = [max(1, int(round(x * window_s * self.rate))) for x in self.window_scales]
         self.window = window if mode == 'window' else None
+        if label_map is None:
+            label_map = library_label_map(library)
+        elif label_map is False:
+            label_map = None
+        else:
+            label_map = label_map.for_labels(self.labels)
+            if label_map is None:
+                raise ValueError("label_map: its labels are not the library's")
+        self.label_map = label_map if mode == 'window' else None
         self.boundaries = boundaries if mode == 'segment' else 'gap'
         models = [m.model for m in library]
         # joint positions -> what the models observe (velocities restart with each segment)
@@ -321,7 +357,7 @@ class StreamRecognizer:
             start = self._stamp_of(self._k - self._n) if self._t0 is not None else None
             stamp = self._prev[0]
         return decide(self.labels, self._log_p, self._n, self.threshold, stamp, self.offsets,
-                      start)
+                      start, self.label_map)
 
     def current(self):
         """Return the running Recognition (window or open segment), or None if too short."""

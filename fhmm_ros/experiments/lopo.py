@@ -34,6 +34,7 @@ import re
 
 from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, StreamRecognizer, UNKNOWN
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.label_map import fit_label_map
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
@@ -55,6 +56,9 @@ LIVE_MODES = ('window', 'continuous')   # modes publishing a result every publis
 # at a model's end states (None: the same everywhere; core/continuous.py).
 CONTINUOUS_GRID = {'switch': (1e-2, 1e-3, 1e-4, 1e-5), 'scale': (0.1, 0.03, 0.01),
                    'entry': ('start', 'uniform'), 'end_switch': (None, 1e-2, 1e-3)}
+# Window mode's label map (core/label_map.py): its weight penalties, one chosen per
+# calibration by fitting on all but one held-out fold and scoring the fold left out.
+MAP_PENALTIES = (0.01, 0.03, 0.1, 0.3)
 
 
 def window_spec(window):
@@ -391,7 +395,8 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     Stream takes back to back (seeded shuffled order) through the engine; score its results.
 
     Returns a dict: window and continuous modes 'results' [(stamp, stream take index, label,
-    the winner's calibrated score)] at PUBLISH_RATE_HZ; segment and continuous modes
+    the winner's calibrated score)] at PUBLISH_RATE_HZ and 'scores' [every model's calibrated
+    score (M,)] beside them; segment and continuous modes
     'segments' [(start, end, label, score)] with boundaries from the window labels (segment)
     or where the continuous label changes; 'bounds' [(start, end, label, take index)] of the
     takes in stream order.
@@ -404,7 +409,7 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     engine = StreamRecognizer(lib, mode=mode, window_s=window_s, min_duration_s=0.5,
                               threshold=threshold, offsets=offsets,
                               **engine_options)   # continuous, switching: switch, scale, entry
-    bounds, results, segments = [], [], []
+    bounds, results, segments, vectors = [], [], [], []
     k, last_publish = 0, -math.inf
     for i in order:
         X = takes[i][3]
@@ -420,19 +425,29 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
                 if result is not None:
                     results.append((stamp, len(bounds) - 1, result.label,
                                     result.best_score))
+                    vectors.append(result.scores)
                     last_publish = stamp
             k += 1
     closed = engine.end_segment()
     if closed is not None and mode != 'window':
         segments.append((closed.start, closed.stamp + 1 / rate, closed.label,
                          closed.best_score))
-    return {'bounds': bounds, 'results': results, 'segments': segments}
+    return {'bounds': bounds, 'results': results, 'segments': segments, 'scores': vectors}
 
 
 def counted_results(stream, from_s=FROM_S):
     """Return the window results from from_s into each take: [(label, truth, score)]."""
     return [(label, stream['bounds'][j][2], score) for stamp, j, label, score
             in stream['results'] if stamp >= stream['bounds'][j][0] + from_s - 1e-9]
+
+
+def counted_scores(stream, labels, from_s=FROM_S):
+    """Return the counted results' score vectors (n, M) and true label indices (n,)."""
+    keep = [(vector, labels.index(stream['bounds'][j][2])) for (stamp, j, _, _), vector
+            in zip(stream['results'], stream['scores'])
+            if stamp >= stream['bounds'][j][0] + from_s - 1e-9]
+    return (np.array([v for v, _ in keep]).reshape(len(keep), len(labels)),
+            np.array([t for _, t in keep], dtype=int))
 
 
 def window_figures(stream, threshold=-math.inf, from_s=FROM_S):
@@ -486,12 +501,6 @@ def segment_figures(stream):
             'signed_boundary_errors': [float(e) for e in signed]}
 
 
-def stream_scores(lib, takes, offsets, window_s=2.0, seed=0):
-    """Return the best calibrated score of every window result from FROM_S into a take."""
-    stream = run_stream(lib, takes, 'window', offsets, -math.inf, window_s, seed)
-    return np.array([score for _, _, score in counted_results(stream)])
-
-
 # -- calibration ------------------------------------------------------------------------------
 def _accuracy(scores, truth, offsets):
     return float(np.mean(np.argmax(scores + offsets, axis=1) == truth))
@@ -520,12 +529,18 @@ def heldout(takes, settings, cache, jobs=1, window_s=2.0, seed=0):
     return folds
 
 
-def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1):
+def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     """
-    Offsets and thresholds from held-out folds (every fold's scores pooled).
+    Offsets, thresholds, window mode's label map and the switching filters from held-out folds.
 
-    Returns {'offsets': (M,), 'threshold': {'segment': x, 'window': y},
-    'crossfit_accuracy': accuracy of each fold with offsets fitted on the other folds}.
+    Returns {'offsets': (M,), 'threshold': {'segment': x, 'window': y, 'continuous': z},
+    'window_map': with label_map, a LabelMap fitted on every fold's window results
+    (choose_label_map) if its cross-fitted accuracy beats the scores' argmax, else None;
+    'window_map_figures': its penalty and cross-fitted accuracy, or None without label_map;
+    'window_accuracy': the folds' mean share of window results right by the argmax of the
+    scores, 'crossfit_accuracy': take accuracy of each fold with offsets fitted on the other
+    folds, ...}. The window threshold is the quantile of the window winners' calibrated
+    scores (the map's winners when it is kept).
     """
     scores = np.concatenate([f['scores'] for f in folds])
     truth = np.concatenate([f['truth'] for f in folds])
@@ -538,8 +553,13 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1):
         o = fit_offsets(np.concatenate([g['scores'] for g in others]),
                         np.concatenate([g['truth'] for g in others]), normaliser)
         cross.append(_accuracy(f['scores'], f['truth'], o))
-    window_best = np.concatenate([stream_scores(f['lib'], f['takes'], offsets, window_s, seed)
-                                  for f in folds])
+    windows = [counted_scores(run_stream(f['lib'], f['takes'], 'window', offsets, -math.inf,
+                                         window_s, seed, label_map=False), f['lib'].labels)
+               for f in folds]
+    window_map = choose_label_map(folds[0]['lib'].labels, windows) if label_map else None
+    kept = window_map['map'] if window_map and window_map['kept'] else None
+    window_best = np.concatenate([v[np.arange(len(v)), kept.winner(v)] if kept is not None
+                                  else v.max(axis=1) for v, _ in windows])
     seg_best = np.max(scores + offsets, axis=1)
     lags = {}
     base = window_spec(window_s)[0]
@@ -552,6 +572,10 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1):
     continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed, jobs=jobs)
     switching, switching_value = choose_switching(folds, offsets, window_s, seed, jobs=jobs)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
+            'window_map': kept, 'window_map_figures': window_map and {
+                k: v for k, v in window_map.items() if k != 'map'},
+            'window_accuracy': float(np.mean([np.mean(np.argmax(v, axis=1) == t)
+                                              for v, t in windows])),
             'continuous': continuous,
             'segment_switching': switching, 'segment_switching_value': switching_value,
             'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best),
@@ -561,6 +585,36 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1):
                                 'continuous': _threshold(continuous_best, q)}
                             for q in QUANTILES},
             'crossfit_accuracy': float(np.mean(cross)) if cross else math.nan}
+
+
+def choose_label_map(labels, windows, penalties=MAP_PENALTIES):
+    """
+    Fit window mode's label map to held-out window results [(scores (n, M), truth (n,))].
+
+    The penalty: the best mean accuracy over the folds of maps fitted on the other folds
+    (ties keep the first of penalties); with one fold, the first. Returns {'map': the map
+    fitted on every fold, 'penalty', 'crossfit_accuracy' (of that penalty, nan with one
+    fold), 'unmapped_accuracy' (the argmax of the scores on the same folds), 'kept': whether
+    the cross-fitted accuracy beats the unmapped one (the map is only used if it does)}.
+    """
+    scores = np.concatenate([v for v, _ in windows])
+    truth = np.concatenate([t for _, t in windows])
+    crossfit = {}
+    if len(windows) > 1:
+        for penalty in penalties:
+            right = []
+            for i, (v, t) in enumerate(windows):
+                others = [w for j, w in enumerate(windows) if j != i]
+                fitted = fit_label_map(labels, np.concatenate([w[0] for w in others]),
+                                       np.concatenate([w[1] for w in others]), penalty)
+                right.append(float(np.mean(fitted.winner(v) == t)))
+            crossfit[penalty] = float(np.mean(right))
+    penalty = max(crossfit, key=crossfit.get) if crossfit else penalties[0]
+    unmapped = float(np.mean([np.mean(np.argmax(v, axis=1) == t) for v, t in windows]))
+    return {'map': fit_label_map(labels, scores, truth, penalty), 'penalty': penalty,
+            'crossfit_accuracy': crossfit.get(penalty, math.nan),
+            'unmapped_accuracy': unmapped,
+            'kept': bool(crossfit.get(penalty, -math.inf) > unmapped)}
 
 
 def grid_points(grid=None):
@@ -672,8 +726,13 @@ def evaluate_outer(lib, test, calib, window_s=2.0, seed=0, leave_out=True):
         sel = truth == m
         out['per_class'][label] = [int(np.sum(np.argmax(calibrated[sel], 1) == m)),
                                    int(np.sum(sel))]
-    window = run_stream(lib, test, 'window', offsets, -math.inf, window_s, seed)
+    label_map = calib.get('window_map') or False
+    window = run_stream(lib, test, 'window', offsets, -math.inf, window_s, seed,
+                        label_map=label_map)
     out['window'] = window_figures(window)
+    if label_map:     # the same stream decided by the argmax of the scores
+        out['window_unmapped'] = window_figures(run_stream(
+            lib, test, 'window', offsets, -math.inf, window_s, seed, label_map=False))
     out['window_thresholded'] = window_figures(window, thr['window'])
     segment = run_stream(lib, test, 'segment', offsets, -math.inf, window_s, seed,
                          lag_s=calib['lag_s'])
@@ -744,7 +803,7 @@ def leave_class_out(lib, test, offsets, calib, window_s=2.0, seed=0):
 
 # -- the whole protocol -----------------------------------------------------------------------
 def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lopo_cache',
-        jobs=1, seed=0, progress=None):
+        jobs=1, seed=0, progress=None, label_map=False):
     """
     Nested LOPO over candidates x normalisers x window lengths; return every figure.
 
@@ -753,14 +812,15 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
     alone picks one (by cross-fitted inner take accuracy, then inner window accuracy): the
     fold's 'nested_choice', whose outer result is the honest figure. The overall 'choice' is
     the one with the best inner figures summed over the outer folds (it never looks at a
-    fold's test takes either).
+    fold's test takes either). label_map: window mode may decide by a label map fitted on
+    the inner folds' windows (calibrate); its results are keyed '... / label map'.
     """
     say = progress or (lambda text: None)
     who = performers(takes)
     report = {'performers': who, 'seed': seed, 'folds': {}, 'windows': list(windows),
               'candidates': [c.record() for c in candidates], 'normalisers': list(normalisers),
               'unknown_quantile': UNKNOWN_QUANTILE, 'from_s': FROM_S,
-              'publish_rate_hz': PUBLISH_RATE_HZ}
+              'publish_rate_hz': PUBLISH_RATE_HZ, 'label_map': bool(label_map)}
     inner_rank = {}
     for p in who:
         train = [t for t in takes if t[2] != p]
@@ -772,17 +832,18 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
             lib = fold_library(train, settings, cache, jobs)
             for norm in normalisers:
                 for window_s in windows:
-                    key = f'{settings.name} / {norm} / window {window_name(window_s)} s'
+                    key = f'{settings.name} / {norm} / window {window_name(window_s)} s' + (
+                        ' / label map' if label_map else '')
                     say(f'fold {p}: {key}: scoring')
-                    calib = calibrate(inner, norm, window_s, seed, jobs)
-                    inner_window = float(np.mean([window_figures(run_stream(
-                        f['lib'], f['takes'], 'window', calib['offsets'], -math.inf,
-                        window_s, seed))['accuracy'] for f in inner]))
+                    calib = calibrate(inner, norm, window_s, seed, jobs, label_map)
+                    inner_window = calib['window_accuracy']     # the scores' argmax
                     result = evaluate_outer(lib, test, calib, window_s, seed)
                     result['inner'] = {'take_accuracy': calib['crossfit_accuracy'],
                                        'window_accuracy': inner_window}
                     # recorded beside the choice rule's figures, not summed into them
                     result['inner_switching'] = calib['segment_switching_value']
+                    result['label_map'] = bool(label_map)
+                    result['window_map'] = calib['window_map_figures']
                     result['threshold'] = calib['threshold']
                     result['lag_s'] = calib['lag_s']
                     result['offsets'] = dict(zip(lib.labels, map(float, calib['offsets'])))
@@ -826,12 +887,24 @@ def merge(reports):
     return merged
 
 
-def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0, seed=0):
-    """Return the calibration record of a library trained on every performer (outer folds)."""
+def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0, seed=0,
+                        label_map=False):
+    """
+    Return the calibration record of a library trained on every performer (outer folds).
+
+    label_map: also fit window mode's label map on the folds' held-out windows; the record
+    holds it ('window_map') only if it beats the scores' argmax cross-fitted over the folds,
+    and its figures either way ('window_map_figures').
+    """
     folds = heldout(takes, settings, cache, jobs, window_s, seed)
-    calib = calibrate(folds, normaliser, window_s, seed, jobs)
+    calib = calibrate(folds, normaliser, window_s, seed, jobs, label_map)
     labels = folds[0]['lib'].labels
-    return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
+    extra = {}
+    if calib['window_map'] is not None:
+        extra['window_map'] = calib['window_map'].record()
+    if calib['window_map_figures'] is not None:
+        extra['window_map_figures'] = calib['window_map_figures']
+    return {**extra, 'offsets': dict(zip(labels, map(float, calib['offsets']))),
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
             'lag_s': calib['lag_s'],
             'continuous': calib['continuous'],
@@ -882,7 +955,8 @@ def check_trained_as(lib, settings):
 
 
 def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
-                      cache='/tmp/lopo_cache', jobs=1, seed=0, lopo_figures=None):
+                      cache='/tmp/lopo_cache', jobs=1, seed=0, lopo_figures=None,
+                      label_map=False):
     """
     Write the 'recognition' record into the library at folder; return the record.
 
@@ -893,7 +967,8 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
     from fhmm_ros.core.engine import RECORD
     lib = load_library(folder)
     check_trained_as(lib, settings)
-    record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed)
+    record = default_calibration(takes, settings, normaliser, cache, jobs, window_s, seed,
+                                 label_map)
     if lopo_figures is not None:
         record['lopo'] = lopo_figures
     if sorted(lib.labels) != sorted(record['offsets']):
@@ -925,6 +1000,10 @@ def summary(results):
     for key in ('window', 'window_thresholded'):
         n = sum(r[key]['results'] for r in results)
         pooled[key] = sum(r[key]['right'] for r in results) / max(n, 1)
+    # the same streams decided by the argmax of the scores (reports with a label map)
+    unmapped = [r.get('window_unmapped', r['window']) for r in results]
+    pooled['window_unmapped'] = sum(u['right'] for u in unmapped) / max(
+        sum(u['results'] for u in unmapped), 1)
     win_unknown = sum(r['window_thresholded']['unknown'] for r in results) / max(
         sum(r['window_thresholded']['results'] for r in results), 1)
     seg = [r['segment'] for r in results]
@@ -940,6 +1019,7 @@ def summary(results):
         'worst_class': min(per_class, key=lambda k: per_class[k][0] / max(per_class[k][1], 1)),
         'window_accuracy': pooled['window'],
         'window_accuracy_thresholded': pooled['window_thresholded'],
+        'window_accuracy_unmapped': pooled['window_unmapped'],
         'window_false_unknown': win_unknown,
         **pooled_segments(seg, ''),
         'segment_time_accuracy': float(np.mean([s['time_accuracy'] for s in seg])),
@@ -1015,12 +1095,13 @@ def markdown(report):
     s = summaries(report)
     pct = '{:.1%}'.format
     lines = ['| setting (train / normaliser / window) | take | worst class | window | '
-             'window, unknown on | segment (auto) | segment takes | boundary median s | '
+             'window, no label map | window, unknown on | segment (auto) | segment takes | '
+             'boundary median s | '
              'segment (switching) | switching takes | switching boundary median s | '
              'continuous | continuous, unknown on | continuous segments | continuous '
              'segment takes | continuous boundary median s | '
              'false unknown (takes / window) | false label (takes / window) |',
-             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
+             '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     for key, v in s.items():
         name = '**nested: each fold picks by inner LOPO**' if key == 'nested' else key
         if key == report['choice']:
@@ -1028,7 +1109,8 @@ def markdown(report):
         lines.append(
             f"| {name} | {pct(v['take_accuracy'])} ({v['take_right']}/{v['takes']}) | "
             f"{v['worst_class']} {pct(v['per_class'][v['worst_class']])} | "
-            f"{pct(v['window_accuracy'])} | {pct(v['window_accuracy_thresholded'])} | "
+            f"{pct(v['window_accuracy'])} | {pct(v['window_accuracy_unmapped'])} | "
+            f"{pct(v['window_accuracy_thresholded'])} | "
             f"{pct(v['segment_accuracy'])} ({v['segments']} segments) | "
             f"{pct(v['segment_take_accuracy'])} | {v['boundary_error_median_s']:.2f} | "
             f"{pct(v['switching_segment_accuracy'])} ({v['switching_segments']} segments) | "

@@ -6,7 +6,10 @@ Subscribes joint_states (sensor_msgs/JointState, joints matched by name) and pub
 (sensor_msgs/JointState used as a stamped name -> value list: name = model labels,
 position = log-likelihood per frame, velocity = posterior probability with equal priors,
 effort = calibrated score: log-likelihood per frame + the library's per-model offset, whose
-argmax is the label; header.stamp = the last input's stamp) and /diagnostics. Service
+argmax is the label; header.stamp = the last input's stamp) and /diagnostics. Window mode
+with a library that carries a label map (its calibration's window_map, on by default:
+parameter label_map) labels by the map instead: velocity is then the map's P(label | the
+window's scores), whose argmax is the label. Service
 ~/reset (std_srvs/Trigger) ends the current segment (segment mode), clears the window or
 restarts the continuous filter between the last sample received before it and the next one.
 In continuous mode the velocity field is P(label | stream so far) and the label its argmax;
@@ -57,6 +60,10 @@ class Recognizer(Node):
                   'window_s (window mode; boundaries:=labels): a model scores the mean over '
                   "them of its log-likelihood per frame. [0.0] = the library's calibrated "
                   'ones, else [1.0]; floats, e.g. [1.0, 2.0]', read_only=True)
+        p.declare('label_map', True, "Window mode: decide by the library's label map (a "
+                  'logistic map of the scores learned on performers the models never saw) '
+                  'when its calibration has one; false = the argmax of the calibrated scores',
+                  read_only=True)
         p.declare('n_filters', 4, 'Staggered forward filters per model (window mode): the '
                   'window spans window_s * (1 - 1/n_filters) .. window_s', read_only=True,
                   low=1, high=32)
@@ -98,7 +105,8 @@ class Recognizer(Node):
             window_scales=None if scales == [0.0] else scales,
             n_filters=p.get('n_filters'), gap_s=p.get('gap_s'),
             min_duration_s=p.get('min_duration_s'), threshold=self._threshold(p.get('threshold')),
-            boundaries=p.get('boundaries'), hold_s=p.get('hold_s'))
+            boundaries=p.get('boundaries'), hold_s=p.get('hold_s'),
+            label_map=None if p.get('label_map') else False)
         self.log_period = p.get('log_period_s')
         self._logged_label, self._logged_at = None, -math.inf
         self.max_abs = p.get('max_abs_position')
@@ -133,6 +141,7 @@ class Recognizer(Node):
             f'{p.get("mode")}, window {self.window_s:g} s'
             + (f' x {list(self.engine.window_scales)}' if len(self.engine.window_scales) > 1
                else '')
+            + (', label map' if self.engine.label_map is not None else '')
             + f', threshold {self.engine.threshold:.4g}'
             + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else '')
             + (f' {self.engine.continuous}' if self.engine.boundaries == 'switching' else '')

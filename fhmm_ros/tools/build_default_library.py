@@ -111,7 +111,8 @@ def calibrate(out, data, s, cache, jobs):
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,
                                cache=cache or scratch, jobs=jobs, seed=s['seed'],
-                               lopo_figures=rec.get('lopo'))
+                               lopo_figures=rec.get('lopo'),
+                               label_map=bool(rec.get('label_map', False)))
 
 
 def main(argv=None):

@@ -60,6 +60,10 @@ def parser():
     p.add_argument('--jobs', type=int, default=1, help='models trained in parallel')
     p.add_argument('--out', help='write every figure as JSON here')
     p.add_argument('--markdown', help='write the summary tables here')
+    p.add_argument('--label-map', action='store_true',
+                   help="window mode may decide by a label map (a logistic map of the models' "
+                   "scores) fitted on the inner folds' windows, used where it beats the "
+                   'argmax cross-fitted over them; results are keyed ... / label map')
     p.add_argument('--calibrate', metavar='LIBRARY',
                    help="write the chosen setting's calibration into this library's index")
     p.add_argument('--merge', nargs='+', metavar='JSON',
@@ -87,7 +91,7 @@ def main(argv=None):
         takes = lopo.load_takes(args.data)
         cache = args.cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
         report = lopo.run(takes, candidates, args.normalisers, args.windows, cache,
-                          args.jobs, args.seed, say)
+                          args.jobs, args.seed, say, label_map=args.label_map)
         report['stale_cache_reused'] = len(cache.stale)
         if cache.stale:
             say(f'{len(cache.stale)} cached fold libraries were trained by other code '
@@ -139,7 +143,7 @@ def calibrate(args, takes, candidates, report, say):
     try:
         record = lopo.write_calibration(args.calibrate, takes, settings, chosen['normaliser'],
                                         chosen['window_s'], args.cache, args.jobs, args.seed,
-                                        figures)
+                                        figures, label_map=chosen.get('label_map', False))
     except (ValueError, OSError) as exc:
         print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
         return 1
