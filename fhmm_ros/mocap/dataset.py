@@ -75,7 +75,7 @@ def _check_method(method):
 
 
 def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
-                source_rate=ACCLAIM_RATE, retarget='ik', retargeter=None):
+                source_rate=ACCLAIM_RATE, retarget='ik', retargeter=None, cache=True):
     """
     Load one .amc take as a Motion of the humanoid at `rate` Hz.
 
@@ -83,7 +83,9 @@ def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
     retarget='ik' (default) solves inverse kinematics on the OP3 model within the joint limits
     at `rate` Hz (fhmm_ros.mocap.ik); retarget='map' applies the YAML map `mapping` (default
     HDM05 -> OP3) at the source rate and resamples; retargeter replaces the default
-    IKRetargeter (other weights). Malformed files raise a MocapError.
+    IKRetargeter (other weights). Malformed files raise a MocapError. cache: the default
+    retargeter's solutions are kept on disk (mocap.take_cache) unless False; a folder puts
+    them there instead of the default one.
     """
     method = _check_method(retarget)
     path = pathlib.Path(path)
@@ -91,6 +93,14 @@ def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
         raise AmcError(path, None, 'not an .amc file')
     if skeleton is None or isinstance(skeleton, (str, pathlib.Path)):
         skeleton = read_asf(skeleton if skeleton is not None else find_skeleton(path))
+    if (method == 'ik' and retargeter is None and cache is not False
+            and pathlib.Path(skeleton.path or '').is_file()):
+        from .take_cache import cached_ik, default_joint_names
+        positions = cached_ik(path, skeleton.path, rate, source_rate,
+                              folder=None if cache is True else cache)
+        return Motion(joint_names=default_joint_names(), positions=positions, rate=rate,
+                      label=label if label is not None else path.parent.name,
+                      source=str(path))
     amc = read_amc(path, skeleton)
     if method == 'ik':
         from .ik import default_retargeter, retarget_ik
@@ -124,7 +134,7 @@ def takes(folder):
 
 
 def load_takes(paths, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, _skeletons=None,
-               retarget='ik'):
+               retarget='ik', cache=True):
     """Load .amc takes as Motions labelled by folder, reading each skeleton once."""
     _check_method(retarget)
     if retarget == 'map':
@@ -139,11 +149,12 @@ def load_takes(paths, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, _skelet
         if asf not in skeletons:
             skeletons[asf] = read_asf(asf)
         motions.append(load_motion(take, rate=rate, skeleton=skeletons[asf], mapping=mapping,
-                                   source_rate=source_rate, retarget=retarget))
+                                   source_rate=source_rate, retarget=retarget, cache=cache))
     return motions
 
 
-def load_dataset(root, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, retarget='ik'):
+def load_dataset(root, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, retarget='ik',
+                 cache=True):
     """Load every take under root as {label: [Motion, ...]}, labels and takes sorted by name."""
     _check_method(retarget)
     if retarget == 'map':
@@ -151,5 +162,5 @@ def load_dataset(root, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, retarg
     skeletons = {}
     return {folder.name: load_takes(takes(folder), rate=rate, mapping=mapping,
                                     source_rate=source_rate, _skeletons=skeletons,
-                                    retarget=retarget)
+                                    retarget=retarget, cache=cache)
             for folder in class_folders(root)}
