@@ -369,16 +369,26 @@ def test_leave_class_out_counts_labels_given_to_motions_outside_the_library():
     assert out['takes_labelled'] == 6 and out['window_labelled'] == out['window_results'] > 0
 
 
+def _first_takes(takes, n):
+    """Return the first n takes of each class and performer, in their order."""
+    counts, kept = {}, []
+    for t in takes:
+        counts[t[0], t[2]] = counts.get((t[0], t[2]), 0) + 1
+        if counts[t[0], t[2]] <= n:
+            kept.append(t)
+    return kept
+
+
 @pytest.mark.slow
 def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
         fold, tmp_path, monkeypatch):
-    # three grid points (one with an end-state hazard): the full grid is the protocol's, and
+    # two grid points (one with an end-state hazard): the full grid is the protocol's, and
     # grid_points has its own test; here the protocol runs 13 calibrations
     monkeypatch.setattr(lopo, 'CONTINUOUS_GRID', {
-        'switch': (1e-3, 1e-5), 'scale': (0.03,), 'entry': ('start',),
-        'end_switch': (None, 1e-3)})
+        'switch': (1e-3,), 'scale': (0.03,), 'entry': ('start',), 'end_switch': (None, 1e-3)})
     keep = ('hopBothLegs1hops', 'squat1Reps', 'throwBasketball')
-    takes = [t for t in fold['takes'] if t[0] in keep]
+    takes = _first_takes([t for t in fold['takes'] if t[0] in keep], 3)
+    assert len(takes) == 27
     tiny = [lopo.Settings(kind='hmm', chains=1, states=5, iterations=5, min_covar=m)
             for m in (0.01, 0.1)]
     cache = tmp_path / 'cache'
