@@ -1,5 +1,6 @@
-"""Starting an HMM's EM from equal runs of each take (GaussianHMM init='segments')."""
+"""Starting EM from equal runs of each take (GaussianHMM and FactorialHMM init='segments')."""
 from fhmm_ros.core import topology as topo
+from fhmm_ros.core.fhmm import FactorialHMM, staggered_runs
 from fhmm_ros.core.hmm import GaussianHMM, segment_transmat, SKIP_SHARE
 from fhmm_ros.mocap import Motion
 from fhmm_ros.training import build, fit
@@ -65,7 +66,7 @@ def wave_takes(seed):
                      for k in range(3)]}
 
 
-def test_training_records_it_and_refuses_it_for_an_fhmm(tmp_path):
+def test_training_records_it_for_an_hmm_and_an_fhmm(tmp_path):
     data = wave_takes(6)
     lib = build.train_library(data, tmp_path / 'lib', kind='hmm', states=4, iterations=2,
                               progress=False, init='segments')
@@ -74,9 +75,12 @@ def test_training_records_it_and_refuses_it_for_an_fhmm(tmp_path):
                                 progress=False, init='segments', seed=9)
     np.testing.assert_array_equal(lib['wave'].model.state_means(),
                                   again['wave'].model.state_means())
-    with pytest.raises(TrainingError, match='starts an HMM'):
-        build.train_library(data, tmp_path / 'f', kind='fhmm', states=3, iterations=1,
-                            progress=False, init='segments')
+    fhmms = [build.train_library(data, tmp_path / f'f{seed}', kind='fhmm', states=3,
+                                 iterations=2, progress=False, init='segments', seed=seed)
+             for seed in (0, 9)]
+    assert fhmms[0]['wave'].provenance['init'] == 'segments'
+    np.testing.assert_array_equal(fhmms[0]['wave'].model.chain_means()[1],
+                                  fhmms[1]['wave'].model.chain_means()[1])
     with pytest.raises(TrainingError, match='init must be'):
         build.train_library(data, tmp_path / 'g', kind='hmm', states=3, iterations=1,
                             progress=False, init='flat')
@@ -95,3 +99,58 @@ def test_a_failed_segments_start_is_retried_at_random_and_recorded(tmp_path, mon
     model, errors = fit.fit_model({'family': 'hmm', 'n_states': 4, 'init': 'segments'},
                                   [m.positions for _, m in data['wave']], iterations=2)
     assert model.init == 'random' and len(errors) == 1
+
+
+# -- FactorialHMM -----------------------------------------------------------------------------
+def test_staggered_runs_cut_each_chain_into_equal_runs_shifted_by_its_share():
+    np.testing.assert_array_equal(staggered_runs(6, 3, 0.0), [0, 0, 1, 1, 2, 2])
+    np.testing.assert_array_equal(staggered_runs(6, 3, 0.5), [0, 1, 1, 2, 2, 2])
+    np.testing.assert_array_equal(staggered_runs(5, 1, 0.5), [0] * 5)
+
+
+def test_one_chain_starts_where_the_hmm_starts():
+    rng = np.random.default_rng(3)
+    takes = [np.cumsum(rng.normal(0, 0.3, (int(n), 3)), axis=0) for n in (31, 44, 52)]
+    hmm = started(GaussianHMM(6, init='segments'), takes)
+    fhmm = started(FactorialHMM(1, 6, init='segments'), takes)
+    np.testing.assert_allclose(fhmm.means_[0], hmm.means_, atol=1e-12)
+    np.testing.assert_allclose(fhmm.transmat_[0], hmm.transmat_)
+    np.testing.assert_allclose(fhmm.startprob_[0], hmm.startprob_)
+    Y = np.concatenate(takes)
+    state = np.concatenate([staggered_runs(len(X), 6, 0.0) for X in takes])
+    np.testing.assert_allclose(fhmm.covars_, np.maximum(
+        ((Y - hmm.means_[state]) ** 2).mean(axis=0), fhmm.min_covar))   # pooled, not per state
+
+
+def test_two_staggered_chains_start_as_one_finer_staircase():
+    # 8-frame takes: chain 0 (2 states) cuts after frame 4, chain 1 (shifted by half a run)
+    # after frame 2; their sums fit the 3 levels exactly, which one 2-state chain cannot
+    steps = np.array([0.0, 0, 1, 1, 3, 3, 3, 3])[:, None] * [1.0, -2.0]
+    takes = [steps, steps.copy()]
+    model = started(FactorialHMM(2, 2, min_covar=1e-9, init='segments'), takes)
+    means = model.chain_means()
+    runs = staggered_runs(8, 2, 0.0), staggered_runs(8, 2, 0.5)
+    fitted = means[0][runs[0]] + means[1][runs[1]]
+    np.testing.assert_allclose(fitted, steps, atol=1e-9)
+    np.testing.assert_allclose(model.covars_, 1e-9)              # no residual: the floor
+    assert not np.allclose(means[0], means[1])                     # the chains differ
+    one = started(GaussianHMM(2, min_covar=1e-9, init='segments'), takes)
+    assert ((steps - one.means_[runs[0]]) ** 2).mean() > 0.1
+
+
+def test_an_fhmm_from_segments_is_deterministic_and_em_only_climbs():
+    rng = np.random.default_rng(8)
+    takes = [np.cumsum(rng.normal(0, 0.3, (int(n), 2)), axis=0) for n in rng.integers(30, 50, 4)]
+    fits = [FactorialHMM(2, 4, init='segments', n_iter=6, tol=-np.inf, random_state=seed)
+            .fit(takes) for seed in (0, 1)]
+    for a, b in zip(fits[0].chain_means(), fits[1].chain_means()):
+        np.testing.assert_array_equal(a, b)
+    history = np.array(fits[0].monitor_.history)
+    assert (np.diff(history) >= -1e-8 * abs(history[:-1])).all()
+    zero = FactorialHMM(2, 4, init='segments', n_iter=0).fit(takes)
+    assert sum(map(zero.score, takes)) < sum(map(fits[0].score, takes))
+    ergodic = FactorialHMM(2, 3, topology='ergodic', init='segments', n_iter=2).fit(takes)
+    for A in ergodic.transmat_:
+        np.testing.assert_allclose(A.sum(axis=1), 1.0)
+    with pytest.raises(ValueError, match='init must be one of'):
+        FactorialHMM(2, 3, init='kmeans').fit(takes)

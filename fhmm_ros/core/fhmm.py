@@ -22,6 +22,11 @@ def _stack(arrays):
     return np.stack(arrays) if len(shapes) == 1 else [a.copy() for a in arrays]
 
 
+def staggered_runs(T, n_states, shift):
+    """Return each of T frames' run (T,) when cut into n_states equal runs shifted by shift."""
+    return np.clip(np.floor(np.arange(T) * n_states / T + shift).astype(int), 0, n_states - 1)
+
+
 class FactorialHMM(BaseChainModel):
     """
     Factorial HMM with Gaussian output and a shared diagonal covariance.
@@ -30,17 +35,25 @@ class FactorialHMM(BaseChainModel):
     ``transmat_`` (M, N, N) with transmat_[m, i, j] = P(s_t = j | s_{t-1} = i), ``means_``
     (M, N, D) chain output contributions (summed), ``covars_`` (D,). When chains differ in
     size (n_states a list) the first three are lists of per-chain arrays instead.
+    init: 'random' (the paper's) or 'segments': each take cut into equal runs per chain,
+    chain m's runs shifted by m/M of a run, the chains' means the least-squares fit of the
+    takes by their summed runs (M staggered chains of N start as one staircase of
+    M(N - 1) + 1 steps);
+    deterministic, as GaussianHMM's.
     """
+
+    INITS = ('random', 'segments')
 
     def __init__(self, n_chains=2, n_states=15, topology='left-to-right', inference='exact',
                  min_covar=1e-3, n_iter=100, tol=1e-2, random_state=None, verbose=False,
-                 variational_iter=10, init_params='stmc', params='stmc'):
+                 variational_iter=10, init_params='stmc', params='stmc', init='random'):
         super().__init__(topology, min_covar, n_iter, tol, random_state, verbose, init_params,
                          params)
         self.n_chains = n_chains
         self.n_states = n_states
         self.inference = inference
         self.variational_iter = variational_iter
+        self.init = init
 
     def _chain_sizes(self):
         if np.ndim(self.n_states) == 0:
@@ -62,8 +75,12 @@ class FactorialHMM(BaseChainModel):
         Initialise as the paper: random transitions, Gaussian means, C = data variance.
 
         Means are drawn from N(data mean / M, data covariance / M) so their sum over the M
-        chains has the data's mean and covariance.
+        chains has the data's mean and covariance. init='segments': _init_from_segments.
         """
+        if self.init not in self.INITS:
+            raise ValueError(f'init must be one of {self.INITS}, got {self.init!r}')
+        if self.init == 'segments':
+            return self._init_from_segments(sequences, rng)
         sizes = self._chain_sizes()
         M = len(sizes)
         Y = np.concatenate(sequences)
@@ -78,6 +95,33 @@ class FactorialHMM(BaseChainModel):
                                                           method='eigh') for n in sizes])
         if 'c' in self.init_params:
             self.covars_ = np.maximum(Y.var(axis=0), self.min_covar)
+
+    def _init_from_segments(self, sequences, rng):
+        """Start every chain from its staggered equal runs of each take (init='segments')."""
+        from fhmm_ros.core.hmm import segment_transmat
+        sizes = self._chain_sizes()
+        M = len(sizes)
+        Y = np.concatenate(sequences)
+        runs = [np.concatenate([staggered_runs(len(X), n, m / M) for X in sequences])
+                for m, n in enumerate(sizes)]
+        offsets = np.cumsum([0] + sizes[:-1])
+        design = np.zeros((len(Y), sum(sizes)))    # one indicator column per (chain, state)
+        for m, r in enumerate(runs):
+            design[np.arange(len(Y)), offsets[m] + r] = 1.0
+        W = np.linalg.lstsq(design, Y, rcond=None)[0]   # min-norm: chains share the mean
+        if 's' in self.init_params:      # every take starts in state 0 of every chain
+            self.startprob_ = _stack([np.where(np.arange(n) == 0, 1.0, 1e-3)
+                                      * topo.start_mask(n, self.topology) for n in sizes])
+            self.startprob_ = _stack([p / p.sum() for p in self.startprob_])
+        if 't' in self.init_params:
+            ordered = self.topology == 'left-to-right'
+            self.transmat_ = _stack([
+                segment_transmat(np.bincount(r, minlength=n), len(sequences)) if ordered
+                else topo.random_transmat(n, self.topology, rng) for r, n in zip(runs, sizes)])
+        if 'm' in self.init_params:
+            self.means_ = _stack([W[o:o + n] for o, n in zip(offsets, sizes)])
+        if 'c' in self.init_params:
+            self.covars_ = np.maximum(((Y - design @ W) ** 2).mean(axis=0), self.min_covar)
 
     def _validated(self):
         sizes = self._chain_sizes()

@@ -88,9 +88,9 @@ def parser():
                    'new performer holds differently) instead of the Gaussian EM fits '
                    '(default: Gaussian; the default library uses 10)')
     p.add_argument('--init', choices=GaussianHMM.INITS, default=None,
-                   help="how EM starts an HMM: random (the paper's; default) or segments "
-                   '(each take cut into equal runs, one per state, in order; the model does '
-                   'not depend on the seed; the default library uses it)')
+                   help="how EM starts: random (the paper's; default) or segments (each take "
+                   'cut into equal runs, one per state, in order, staggered per FHMM chain; '
+                   'the model does not depend on the seed; the default library uses it)')
     p.add_argument('--recentre-by', metavar='REGEX',
                    help="move each performer's takes onto one neutral pose before training "
                    "(the median of their take starts onto the performers' mean); performers "

@@ -141,8 +141,9 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     for long motions (states_of; None: `states` for all, recorded per model otherwise);
     recentre_by: a regex grouping the takes by performer, whose groups are moved onto one
     neutral pose first (fhmm_ros.training.recentre; recorded in the index as 'recentred');
-    init: how EM starts an HMM (None or 'random': the paper's random start; 'segments': from
-    equal runs of each take, core.hmm.GaussianHMM; recorded per model when set);
+    init: how EM starts (None or 'random': the paper's random start; 'segments': from equal
+    runs of each take, core.hmm.GaussianHMM, staggered per chain for an FHMM,
+    core.fhmm.FactorialHMM; recorded per model when set);
     min_covar_relative: a floor per observed feature, this fraction of its variance over all
     the library's training frames (fit.relative_floor; min_covar, if given, bounds it below);
     each model's provenance then records the floors as its 'min_covar' list. speeds: EM also
@@ -153,8 +154,6 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
         speeds = tempo.check_speeds(speeds)
     if init is not None and init not in GaussianHMM.INITS:
         raise TrainingError(f'init must be one of {GaussianHMM.INITS}, got {init!r}')
-    if init == 'segments' and kind != 'hmm':
-        raise TrainingError("init 'segments' starts an HMM; an FHMM starts at random")
     features = features or FeatureMap()
     records = None
     if recentre_by:
