@@ -92,14 +92,14 @@ def cached_ik(amc_path, asf_path, rate, source_rate, folder=None):
     Return the default retargeter's joint angles (T, J) of a take, from the cache if there.
 
     The files are read again only when the entry is missing. A folder that cannot be made
-    or written warns (once per folder) and the take is solved without the cache.
+    or written (or no joblib) warns once per folder, and the take is solved without the cache.
     """
     args = (str(amc_path), str(asf_path), float(rate), float(source_rate))
     key = (code_fingerprint(), file_digest(amc_path), file_digest(asf_path), *args[2:])
     folder = default_folder() if folder is None else pathlib.Path(folder)
     try:
         return np.array(_memory(folder)(*args, key))
-    except OSError as exc:
+    except (OSError, ImportError) as exc:
         if str(folder) not in _UNUSABLE:
             _UNUSABLE.add(str(folder))
             warnings.warn(f'retarget cache {folder} is not usable ({exc}); solving IK '
