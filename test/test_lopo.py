@@ -394,6 +394,18 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     cache = tmp_path / 'cache'
     report = lopo.run(takes, tiny, windows=(1.0,), cache=cache)
     assert sorted(report['folds']) == ['bd', 'bk', 'dg']
+    # the screen: the choice rule's figures alone, exactly as the protocol computes them
+    screened = lopo.screen(takes, tiny, windows=(1.0,), cache=cache)
+    assert screened['choice'] == report['choice']
+    for p, f in report['folds'].items():
+        assert sorted(screened['folds'][p]) == sorted(f['results'])
+        for key, r in f['results'].items():
+            got = screened['folds'][p][key]
+            assert got['inner'] == pytest.approx(r['inner'], abs=1e-12)
+            assert (got['take_right'], got['takes']) == (r['take_right_raw'], r['takes'])
+            assert got['window'] == r['window']
+    table = lopo.screen_markdown(screened)
+    assert table.count('(chosen)') == 1 and f'{report["choice"]} (chosen)' in table
     for p, f in report['folds'].items():
         assert f['train'] == sorted({'bd', 'bk', 'dg'} - {p})
         assert f['nested_choice'] in f['results']
@@ -494,3 +506,13 @@ def test_a_label_map_is_kept_only_where_it_beats_the_argmax_across_folds():
     assert plain['unmapped_accuracy'] > 0.8
     one = lopo.choose_label_map(labels, [fold(True)])     # nothing to cross-fit on
     assert not one['kept'] and math.isnan(one['crossfit_accuracy'])
+
+
+def test_the_screen_refuses_what_it_does_not_compute(capsys):
+    from fhmm_ros.tools import evaluate_lopo
+    for extra in (['--label-map'], ['--normalisers', 'median'], ['--merge', 'x.json'],
+                  ['--calibrate', 'lib']):
+        with pytest.raises(SystemExit) as exit_:
+            evaluate_lopo.main(['no_data', '--screen', *extra])
+        assert exit_.value.code == 2
+        assert '--screen takes no' in capsys.readouterr().err

@@ -859,6 +859,66 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
     return report
 
 
+def screen(takes, candidates, windows=(2.0,), cache='/tmp/lopo_cache', jobs=1, seed=0,
+           progress=None):
+    """
+    Return the choice rule's figures alone (no offsets, calibration or grids): a first look.
+
+    Per outer fold and candidate (normaliser none): the inner folds' take and window
+    accuracy exactly as run() ranks by, and the outer fold's whole takes and window results
+    (argmax of the scores, nothing thresholded), from the same cached fold libraries. The
+    window streams are the only ones run, so this costs a small part of run(). Returns
+    {'folds': {p: {key: {'inner': {...}, 'take_right', 'takes', 'window'}}},
+    'inner_sums': {key: summed inner figures}, 'choice': the key run() would choose}.
+    """
+    say = progress or (lambda text: None)
+    report = {'performers': performers(takes), 'screen': True, 'folds': {}, 'inner_sums': {}}
+    for p in report['performers']:
+        train = [t for t in takes if t[2] != p]
+        test = [t for t in takes if t[2] == p]
+        fold = report['folds'][p] = {}
+        for settings in candidates:
+            say(f'fold {p}: {settings.name}: training (or cache)')
+            inner = heldout(train, settings, cache, jobs, seed=seed)
+            lib = fold_library(train, settings, cache, jobs)
+            truth = np.array([lib.labels.index(t[0]) for t in test])
+            right = int(np.sum(np.argmax(take_scores(lib, test), axis=1) == truth))
+            zeros = np.zeros(len(lib.labels))
+            for window_s in windows:
+                key = f'{settings.name} / none / window {window_name(window_s)} s'
+                say(f'fold {p}: {key}: screening')
+                inner_windows = [counted_scores(run_stream(
+                    f['lib'], f['takes'], 'window', zeros, -math.inf, window_s, seed,
+                    label_map=False), f['lib'].labels) for f in inner]
+                figures = {'take_accuracy': float(np.mean([
+                    _accuracy(f['scores'], f['truth'], zeros) for f in inner])),
+                    'window_accuracy': float(np.mean([np.mean(np.argmax(v, axis=1) == t)
+                                                      for v, t in inner_windows]))}
+                outer = run_stream(lib, test, 'window', zeros, -math.inf, window_s, seed,
+                                   label_map=False)
+                fold[key] = {'inner': figures, 'take_right': right, 'takes': len(test),
+                             'window': window_figures(outer)}
+                report['inner_sums'][key] = report['inner_sums'].get(key, 0.0) + sum(
+                    figures.values())
+    report['choice'] = max(report['inner_sums'], key=report['inner_sums'].get)
+    return report
+
+
+def screen_markdown(report):
+    """Return a screen() report as a markdown table, best inner sum first."""
+    rows = ['| setting / normaliser / window | inner take + window (summed over folds) | '
+            'whole takes right | window results right |', '|---|---|---|---|']
+    for key in sorted(report['inner_sums'], key=report['inner_sums'].get, reverse=True):
+        folds = [f[key] for f in report['folds'].values()]
+        right, n = sum(f['take_right'] for f in folds), sum(f['takes'] for f in folds)
+        w_right = sum(f['window']['right'] for f in folds)
+        w_n = sum(f['window']['results'] for f in folds)
+        mark = ' (chosen)' if key == report['choice'] else ''
+        rows.append(f'| {key}{mark} | {report["inner_sums"][key]:.3f} | {right}/{n} '
+                    f'({right / max(n, 1):.1%}) | {w_right / max(w_n, 1):.1%} |')
+    return '\n'.join(rows) + '\n'
+
+
 def merge(reports):
     """
     Merge reports of runs over the same folds (other candidates); re-pick the choices.

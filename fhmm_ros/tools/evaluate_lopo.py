@@ -69,6 +69,11 @@ def parser():
     p.add_argument('--merge', nargs='+', metavar='JSON',
                    help='also merge the results of earlier runs (their --out files) over '
                    'the same folds; choices are made again over every candidate')
+    p.add_argument('--screen', action='store_true',
+                   help="only the choice rule's figures (inner and outer whole takes and "
+                   'window results, no offsets, thresholds or grids): a cheap first look at '
+                   'costly candidates; not with --normalisers, --label-map, --calibrate or '
+                   '--merge')
     p.add_argument('--quiet', action='store_true')
     return p
 
@@ -87,6 +92,8 @@ def main(argv=None):
         if not args.quiet:
             print(f'[{time.perf_counter() - start:7.1f} s] {text}', file=sys.stderr, flush=True)
 
+    if args.screen:
+        return screen(args, candidates, say)
     try:
         takes = lopo.load_takes(args.data)
         cache = args.cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
@@ -116,6 +123,30 @@ def main(argv=None):
         pathlib.Path(args.markdown).write_text(text, encoding='utf-8')
     if args.calibrate:
         return calibrate(args, takes, candidates, report, say)
+    return 0
+
+
+def screen(args, candidates, say):
+    """Run lopo.screen: print its table, write --out and --markdown; return the status."""
+    if args.normalisers != ['none'] or args.label_map or args.calibrate or args.merge:
+        parser().error('--screen takes no --normalisers, --label-map, --calibrate or --merge')
+    start = time.perf_counter()
+    try:
+        cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
+        report = lopo.screen(lopo.load_takes(args.data), candidates, args.windows, cache,
+                             args.jobs, args.seed, say)
+    except (ValueError, OSError) as exc:
+        print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
+        return 1
+    report['stale_cache_reused'] = len(cache.stale)
+    report['seconds'] = time.perf_counter() - start
+    text = lopo.screen_markdown(report)
+    print(text)
+    if args.out:
+        pathlib.Path(args.out).write_text(json.dumps(report, indent=1, default=float),
+                                          encoding='utf-8')
+    if args.markdown:
+        pathlib.Path(args.markdown).write_text(text, encoding='utf-8')
     return 0
 
 
