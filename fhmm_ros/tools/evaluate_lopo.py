@@ -93,7 +93,7 @@ def main(argv=None):
             print(f'[{time.perf_counter() - start:7.1f} s] {text}', file=sys.stderr, flush=True)
 
     if args.screen:
-        return screen(args, candidates, say)
+        return screen(args, candidates, say, start)
     try:
         takes = lopo.load_takes(args.data)
         cache = args.cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
@@ -114,23 +114,16 @@ def main(argv=None):
         return 1
     report['summaries'] = lopo.summaries(report)
     report['seconds'] = time.perf_counter() - start
-    text = lopo.markdown(report)
-    print(text)
-    if args.out:
-        pathlib.Path(args.out).write_text(json.dumps(report, indent=1, default=float),
-                                          encoding='utf-8')
-    if args.markdown:
-        pathlib.Path(args.markdown).write_text(text, encoding='utf-8')
+    publish(args, report, lopo.markdown(report))
     if args.calibrate:
         return calibrate(args, takes, candidates, report, say)
     return 0
 
 
-def screen(args, candidates, say):
+def screen(args, candidates, say, start):
     """Run lopo.screen: print its table, write --out and --markdown; return the status."""
     if args.normalisers != ['none'] or args.label_map or args.calibrate or args.merge:
         parser().error('--screen takes no --normalisers, --label-map, --calibrate or --merge')
-    start = time.perf_counter()
     try:
         cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
         report = lopo.screen(lopo.load_takes(args.data), candidates, args.windows, cache,
@@ -140,14 +133,18 @@ def screen(args, candidates, say):
         return 1
     report['stale_cache_reused'] = len(cache.stale)
     report['seconds'] = time.perf_counter() - start
-    text = lopo.screen_markdown(report)
+    publish(args, report, lopo.screen_markdown(report))
+    return 0
+
+
+def publish(args, report, text):
+    """Print a report's tables; write the report to --out and the tables to --markdown."""
     print(text)
     if args.out:
         pathlib.Path(args.out).write_text(json.dumps(report, indent=1, default=float),
                                           encoding='utf-8')
     if args.markdown:
         pathlib.Path(args.markdown).write_text(text, encoding='utf-8')
-    return 0
 
 
 def _float_keys(report):
