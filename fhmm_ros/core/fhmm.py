@@ -38,8 +38,7 @@ class FactorialHMM(BaseChainModel):
     init: 'random' (the paper's) or 'segments': each take cut into equal runs per chain,
     chain m's runs shifted by m/M of a run, the chains' means the least-squares fit of the
     takes by their summed runs (M staggered chains of N start as one staircase of
-    M(N - 1) + 1 steps);
-    deterministic, as GaussianHMM's.
+    M(N - 1) + 1 steps); deterministic, as GaussianHMM's.
     """
 
     INITS = ('random', 'segments')
@@ -110,9 +109,9 @@ class FactorialHMM(BaseChainModel):
             design[np.arange(len(Y)), offsets[m] + r] = 1.0
         W = np.linalg.lstsq(design, Y, rcond=None)[0]   # min-norm: chains share the mean
         if 's' in self.init_params:      # every take starts in state 0 of every chain
-            self.startprob_ = _stack([np.where(np.arange(n) == 0, 1.0, 1e-3)
-                                      * topo.start_mask(n, self.topology) for n in sizes])
-            self.startprob_ = _stack([p / p.sum() for p in self.startprob_])
+            first = [np.where(np.arange(n) == 0, 1.0, 1e-3) * topo.start_mask(n, self.topology)
+                     for n in sizes]
+            self.startprob_ = _stack([p / p.sum() for p in first])
         if 't' in self.init_params:
             ordered = self.topology == 'left-to-right'
             self.transmat_ = _stack([

@@ -98,16 +98,14 @@ def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
         from .take_cache import cached_ik, default_joint_names
         positions = cached_ik(path, skeleton.path, rate, source_rate,
                               folder=None if cache is True else cache)
-        return Motion(joint_names=default_joint_names(), positions=positions, rate=rate,
-                      label=label if label is not None else path.parent.name,
-                      source=str(path))
-    amc = read_amc(path, skeleton)
-    if method == 'ik':
+        names = default_joint_names()
+    elif method == 'ik':
         from .ik import default_retargeter, retarget_ik
         solver = retargeter if retargeter is not None else default_retargeter()
-        positions = retarget_ik(amc, rate, source_rate, solver)
+        positions = retarget_ik(read_amc(path, skeleton), rate, source_rate, solver)
         names = solver.robot.joint_names
     else:
+        amc = read_amc(path, skeleton)
         mapping = mapping if mapping is not None else load_map()
         # unwrap again at the new rate: fewer frames may turn a fast spin into a jump above pi
         positions = unwrap(resample_regular(_map_retarget(amc, mapping), source_rate, rate))
