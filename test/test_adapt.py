@@ -152,3 +152,43 @@ def test_records_survive_a_round_trip_and_reserved_keys_are_refused(tmp_path):
     assert yaml.safe_load((tmp_path / 'lib' / 'index.yaml').read_text())['schema_version'] == 1
     with pytest.raises(library.LibraryError, match='reserved'):
         library.save_library(tmp_path / 'other', [m], records={'models': []})
+
+
+def test_a_class_added_to_a_replayed_library_is_trained_by_its_recipe(tmp_path):
+    """Speeds and the segments start come from the library; the model is train_library's."""
+    rng = np.random.default_rng(4)
+    data = {x: [(m.source, m) for m in motions(x, p, o, 4, rng)]
+            for x, (p, o) in CLASSES.items() if x.startswith('far')}
+    recipe = {'kind': 'hmm', 'states': 3, 'topology': 'left-to-right', 'iterations': 4,
+              'progress': False, 'min_covar': 0.02, 'init': 'segments', 'speeds': (0.8, 1.25)}
+    build.train_library(data, tmp_path / 'lib', **recipe)
+    new = [(m.source, m) for m in motions('near_a', 'same', 0.0, 4, rng)]
+    lib, add = extend.add_to_library(tmp_path / 'lib', new, 'near_a', iterations=4)
+    p = lib['near_a'].provenance
+    assert (p['speeds'], p['init'], p['min_covar']) == ([0.8, 1.25], 'segments', 0.02)
+    assert p['takes'] == [name for name, _ in new]            # the takes, not the replays
+    alone = build.train_library({'near_a': new}, tmp_path / 'alone', **recipe)['near_a']
+    assert alone.provenance['speeds'] == p['speeds']
+    for a, b in zip(alone.model.chain_parameters(), lib['near_a'].model.chain_parameters()):
+        for x, y in zip(a, b):
+            np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(alone.model.state_means(), lib['near_a'].model.state_means(),
+                               rtol=1e-9, atol=1e-12)
+    assert p['final_log_likelihood_per_frame'] == pytest.approx(
+        alone.provenance['final_log_likelihood_per_frame'], rel=1e-9)
+
+
+def test_a_library_of_mixed_speeds_is_refused(tmp_path):
+    rng = np.random.default_rng(5)
+    data = {x: [(m.source, m) for m in motions(x, p, o, 3, rng)] for x, (p, o) in CLASSES.items()}
+    build.train_library({x: data[x] for x in ('near_a', 'far_c')}, tmp_path / 'lib',
+                        kind='hmm', states=2, iterations=2, progress=False, speeds=(1.25,))
+    extend.add_to_library(tmp_path / 'lib', data['far_d'], 'far_d', iterations=2)
+    assert load_library(tmp_path / 'lib')['far_d'].provenance['speeds'] == [1.25]
+    other = build.train_library({'near_b': data['near_b']}, tmp_path / 'other', kind='hmm',
+                                states=2, iterations=2, progress=False, speeds=(0.8,))
+    mixed = load_library(tmp_path / 'lib').models + other.models
+    with pytest.raises(ValueError, match='different speeds'):
+        extend.shared_speeds(mixed)
+    assert extend.shared_speeds(other) == (0.8,)
+    assert extend.shared_init(other) is None

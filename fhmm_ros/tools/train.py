@@ -174,8 +174,8 @@ def main(argv=None):
             parser().error('--min-covar-relative trains a whole library; --add trains with '
                            'the floors the library records')
         if args.speeds is not None:
-            parser().error('--speeds trains a whole library; --add trains the new class on '
-                           'its takes as recorded')
+            parser().error('--speeds trains a whole library; --add trains the new class at '
+                           'the speeds the library records')
         return adapt.run(args.models, args.bag, args.label, iterations=args.iterations,
                          tol=args.tol, seed=args.seed, distance_samples=args.distance_samples,
                          licence=args.licence, short_takes=args.short_takes, quiet=args.quiet)

@@ -1,7 +1,9 @@
 """
 Adding a class to a library without retraining the others (the adapt tool, train --add).
 
-Only the new model's .npz and the index are written. In a hybrid library the new class's HMM
+Only the new model's .npz and the index are written. A plain library's new model is trained
+as its models were: their shape, variance floor, EM start (init) and replayed speeds, read
+from their provenance. In a hybrid library the new class's HMM
 is measured against the library's HMM space; it gets an FHMM only if its nearest neighbour is
 closer than the library's threshold, and the classes whose nearest neighbour is now the new
 class are re-evaluated with the same rule (recorded, never silently retrained).
@@ -11,7 +13,9 @@ import sys
 
 from fhmm_ros.core.distance import model_distance
 from fhmm_ros.core.durations import generation_stats
+from fhmm_ros.core.topology import min_frames
 from fhmm_ros.library import add_models, load_library, MotionModel
+from fhmm_ros.training import tempo
 from fhmm_ros.training.build import final_likelihood, provenance_of
 from fhmm_ros.training.data import check_takes, TrainingError
 from fhmm_ros.training.fit import fit_model, parse_specs, spec_name
@@ -32,6 +36,7 @@ class Addition:
     space_model: object = None  # the class's HMM for the distance space (hybrid libraries)
     min_covar: object = None   # the variance floor it was trained with: a number, one per
     #                            feature (a list), or None (the core's)
+    init: str = None           # the EM start it was trained from (None: the core's default)
 
 
 def mean_length(m):
@@ -44,7 +49,7 @@ def mean_length(m):
 
 
 def shared_spec(lib):
-    """Return the spec every model of a library shares (with its floor); refuse a mix."""
+    """Return the spec every model of a library shares (floor, EM start); refuse a mix."""
     shapes = {(m.kind, m.chains, m.states, m.topology) for m in lib}
     if len(shapes) != 1:
         raise ValueError('the library mixes model shapes; say which one to train')
@@ -56,7 +61,39 @@ def shared_spec(lib):
     if len(floors) == 1 and None not in floors:
         floor = floors.pop()
         candidate['min_covar'] = list(floor) if isinstance(floor, tuple) else floor
+    init = shared_init(lib)
+    if init is not None:
+        candidate['init'] = init
     return candidate
+
+
+def shared_init(lib):
+    """
+    Return the EM start a library's models were trained from, or None (none recorded).
+
+    'segments' if any model records it: a model that records 'random' beside it is one whose
+    segments start failed (fit_model then starts at random), and a new class is trained the
+    same way, fallback included.
+    """
+    inits = {(m.provenance or {}).get('init') for m in lib} - {None}
+    if 'segments' in inits:
+        return 'segments'
+    return inits.pop() if inits else None
+
+
+def shared_speeds(lib):
+    """
+    Return the replay speeds (training.tempo) a library's models were trained with, or None.
+
+    Models that record none (added before speeds were reused, or trained without) are left
+    out of the vote; models recording different speeds are refused as a mix.
+    """
+    speeds = {tuple(float(v) for v in p['speeds'])
+              for p in ((m.provenance or {}) for m in lib) if p.get('speeds')}
+    if len(speeds) > 1:
+        raise ValueError(f"the library's models were trained at different speeds "
+                         f'{sorted(speeds)}; retrain it as one library')
+    return speeds.pop() if speeds else None
 
 
 def floor_key(floor):
@@ -69,7 +106,7 @@ def floor_key(floor):
 
 
 def add_class(lib, label, sequences, iterations=100, tol=None, seed=0, distance_samples=10,
-              candidate=None):
+              candidate=None, fit_sequences=None):
     """
     Train a model for a new class of a loaded library without touching the others.
 
@@ -79,6 +116,8 @@ def add_class(lib, label, sequences, iterations=100, tol=None, seed=0, distance_
     re-evaluated with the same rule; a class the rule would now give another type is marked
     stale (retrain it with train --hybrid) and its model is kept. Other libraries get a model
     of `candidate` (default: the shape all their models share), distances in their own space.
+    EM sees fit_sequences (default: sequences; e.g. the takes and their replays); distances
+    are measured at the takes' mean length.
     """
     if label in lib:
         raise ValueError(f'{label!r} is already in the library; pick another label')
@@ -96,7 +135,7 @@ def add_class(lib, label, sequences, iterations=100, tol=None, seed=0, distance_
         lengths = dict(zip(hybrid['distance']['labels'], hybrid['distance']['n_frames']))
     else:
         candidate = candidate or shared_spec(lib)
-        probe, errs = fit_model(candidate, sequences, iterations, tol, seed)
+        probe, errs = fit_model(candidate, fit_sequences or sequences, iterations, tol, seed)
         reference = {m.label: m.model for m in lib}
         lengths = {m.label: mean_length(m) for m in lib}
     errors += errs
@@ -112,8 +151,11 @@ def add_class(lib, label, sequences, iterations=100, tol=None, seed=0, distance_
         record.update(choice=spec_name(candidate),
                       reason='not a hybrid library: the shape its models share')
         records['adaptations'] = list(records.get('adaptations', [])) + [record]
+        init = None
+        if candidate.get('init') is not None:     # the start kept: random after a failed one
+            init = getattr(probe, 'init', None) or candidate['init']
         return Addition(probe, candidate['family'], record, records, {}, {},
-                        min_covar=candidate.get('min_covar'))
+                        min_covar=candidate.get('min_covar'), init=init)
     threshold = float(hybrid['threshold'])
     kind = 'fhmm' if dist[neighbour] < threshold else 'hmm'
     why = reason(label, (neighbour, dist[neighbour]), threshold, kind)
@@ -201,13 +243,24 @@ def add_to_library(path, items, label, iterations=100, tol=None, seed=0, distanc
     except KeyError as exc:
         raise TrainingError(f'{label}: {exc.args[0]}') from None
     sequences = [lib.observations(np.asarray(m.positions)[:, columns]) for _, m in usable]
-    add = add_class(lib, label, sequences, iterations, tol, seed, distance_samples)
+    speeds = None if lib.records.get('hybrid') else shared_speeds(lib)
+    fit_sequences = None
+    if speeds is not None:
+        seen = tempo.with_tempos(usable, speeds, min_frames(states_needed(lib), topology))
+        fit_sequences = [lib.observations(np.asarray(m.positions)[:, columns])
+                         for _, m in seen]
+    add = add_class(lib, label, sequences, iterations, tol, seed, distance_samples,
+                    fit_sequences=fit_sequences)
     provenance = provenance_of(usable, list(add.model.monitor_.history), iterations, tol,
                                seed, 'all', data_name, skipped, trainer='fhmm_ros.tools.adapt')
     licence = licence or 'unspecified'
     if add.min_covar is not None:
         floor = floor_key(add.min_covar)
         provenance['min_covar'] = list(floor) if isinstance(floor, tuple) else floor
+    if speeds is not None:
+        provenance['speeds'] = list(speeds)
+    if add.init is not None:
+        provenance['init'] = add.init
     if add.provenance:
         provenance['hybrid'] = add.provenance
     final_likelihood(provenance, add.model, sequences)
