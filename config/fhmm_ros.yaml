@@ -12,6 +12,8 @@
     window_s: 0.0             # window length, seconds; 0 = the library's calibrated one (1 s)
     window_scales: [0.0]      # window lengths scored together, x window_s; [0.0] = the library's
     label_map: true           # window mode: label by the library's label map, if it has one
+    body_tilt: auto           # library observing the body tilt: auto (use body_tilt_x/y of
+                              # joint_states if the first message has them) | on | off
     n_filters: 4              # staggered filters: window spans 0.75 .. 1 x window_s
     publish_rate_hz: 10.0     # results per second of stream time (window, continuous); 0 = all
     threshold: -1.0e+9        # -1e9 = the library's calibrated threshold per mode -> "unknown"

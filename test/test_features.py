@@ -43,8 +43,26 @@ def test_positions_only_is_the_identity_and_writes_no_record():
     assert FeatureMap.from_record(VEL.to_record()) == VEL
 
 
+def test_the_tilt_weight_scales_the_tilt_columns_and_their_velocities_only():
+    X = np.random.default_rng(1).normal(size=(9, 3))
+    tilted = FeatureMap(4, 0.1, tilt_weight=2.5)
+    Y = tilted.transform(X, RATE, tilt_columns=(2,))
+    want = VEL.transform(X * [1, 1, 2.5], RATE)           # the brute definition
+    np.testing.assert_allclose(Y, want, rtol=1e-12)
+    np.testing.assert_array_equal(tilted.transform(X, RATE), VEL.transform(X, RATE))
+    online = tilted.online(RATE, (2,))
+    np.testing.assert_allclose([online.push(y) for y in X], Y, rtol=1e-12)
+    np.testing.assert_array_equal(X, np.random.default_rng(1).normal(size=(9, 3)))  # unchanged
+    only = FeatureMap(tilt_weight=3.0)
+    np.testing.assert_allclose(only.transform(X, RATE, (0,)), X * [3, 1, 1], rtol=1e-12)
+    assert FeatureMap.from_record(tilted.to_record()) == tilted
+    assert only.to_record() == {'tilt_weight': 3.0} and 'tilt x 3' in only.describe()
+    assert FeatureMap.from_record(only.to_record()) == only
+
+
 @pytest.mark.parametrize('record', [{'velocity_span': -1}, {'velocity_span': 2.5},
                                     {'velocity_span': 2, 'velocity_weight': 0},
+                                    {'tilt_weight': 0}, {'tilt_weight': float('nan')},
                                     {'span': 3}, [4, 0.1]])
 def test_bad_feature_records_are_refused(record):
     with pytest.raises(ValueError):

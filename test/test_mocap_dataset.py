@@ -99,3 +99,24 @@ def test_dataset_maps_sorted_labels_to_sorted_takes(tmp_path):
 def test_dataset_root_without_classes_is_an_error(tmp_path):
     with pytest.raises(MocapError, match='no class folders'):
         load_dataset(tmp_path)
+
+
+def test_the_body_tilt_is_world_up_seen_from_the_root_in_robot_axes(tmp_path):
+    """Root turned about the actor's lateral (x) and forward (z) axes; oracle by hand."""
+    _skeleton(tmp_path / 'asf', 'tiny.asf')
+    text = (FIXTURES / 'tiny_still.amc').read_bytes().decode().replace('\r\n', '\n')
+    frames = text.split('root 0 9 0 0 0 0\n')
+    turned = frames[0] + 'root 0 9 0 0 0 0\n' + frames[1] + 'root 0 9 0 30 0 0\n' + \
+        frames[2] + 'root 0 9 0 0 0 -45\n' + frames[3]
+    take = tmp_path / 'turn' / 'tiny_turn.amc'
+    take.parent.mkdir()
+    take.write_text(turned)
+    plain = load_motion(take, rate=120.0, cache=False)
+    tilted = load_motion(take, rate=120.0, cache=False, tilt=True)
+    assert tilted.joint_names == plain.joint_names + ('body_tilt_x', 'body_tilt_y')
+    np.testing.assert_array_equal(tilted.positions[:, :20], plain.positions)
+    # about the lateral axis by a: up = (0, cos a, -sin a) in the actor's (x, y, z), and the
+    # robot's x (forward) is the actor's z, its y (left) the actor's x
+    a, b = np.radians(30), np.radians(-45)
+    np.testing.assert_allclose(tilted.positions[:, 20:],
+                               [[0, 0], [-np.sin(a), 0], [0, np.sin(b)]], atol=1e-12)

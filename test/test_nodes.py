@@ -341,3 +341,61 @@ def test_a_stream_restarting_from_earlier_stamps_is_recognised_again(recognizer)
     probe.stream(motion('kickLFront1Reps'), start_s=1.0)                       # replay again
     assert probe.wait_for(lambda: probe.labels and probe.labels[-1] == 'kickLFront1Reps')
     assert node.engine.restarts == 1 and node.stats.rejected == 0
+
+
+@pytest.fixture(scope='module')
+def tilt_library(tmp_path_factory):
+    """Save the default library observing a tilt channel pair too: kick lying, others up."""
+    from fhmm_ros.core.tilt import TILT_CHANNELS
+    from fhmm_ros.library import MotionModel, save_library
+    models = []
+    for m in LIB:
+        hmm = m.model
+        N = hmm.means_.shape[0]
+        tilt = np.tile([0.8, 0.8] if m.label == 'kickLFront1Reps' else [0.0, 0.0], (N, 1))
+        pos, vel = hmm.means_[:, :20], hmm.means_[:, 20:]
+        cpos, cvel = hmm.covars_[:, :20], hmm.covars_[:, 20:]
+        small = np.full((N, 2), 1e-6)      # a tilt off by 0.8 costs 60 nats per channel
+        tilted = type(hmm)(n_states=N, topology=hmm.topology)
+        tilted.startprob_, tilted.transmat_ = hmm.startprob_, hmm.transmat_
+        tilted.means_ = np.hstack([pos, tilt, vel, np.zeros((N, 2))])
+        tilted.covars_ = np.hstack([cpos, small, cvel, small])
+        models.append(MotionModel(m.label, tilted, LIB.joint_names + TILT_CHANNELS, RATE,
+                                  provenance=m.provenance, features=m.features,
+                                  emission=m.emission))
+    return str(save_library(tmp_path_factory.mktemp('tilt_lib'), models).path)
+
+
+@pytest.mark.parametrize('tilt', ['auto', 'on', 'off'])
+def test_body_tilt_channels_are_used_when_the_stream_has_them(ros, tilt_library, tilt):
+    from fhmm_ros.core.tilt import TILT_CHANNELS
+    from fhmm_ros.nodes.recognizer import Recognizer
+    names = list(LIB.joint_names) + list(TILT_CHANNELS)
+    X = motion('squat1Reps')
+    lying = np.hstack([X, np.tile([0.8, 0.8], (len(X), 1))])     # squat joints, kick's tilt
+    streams = {}
+    for with_tilt in (True, False):
+        node = Recognizer(parameter_overrides=[
+            Parameter('models_dir', value=tilt_library), Parameter('body_tilt', value=tilt),
+            Parameter('publish_rate_hz', value=0.0), Parameter('threshold', value=-1e6)])
+        probe = Probe(node)
+        try:
+            if with_tilt:
+                probe.stream(lying, names=names)
+            else:
+                probe.stream(X)
+            assert probe.wait_for(lambda: node.stats.received == len(X))
+            if tilt == 'on' and not with_tilt:
+                assert node.stats.reasons['missing_joints'] == len(X) and not probe.labels
+                continue
+            assert probe.wait_for(lambda: len(probe.labels) >= len(X) - node.engine.min_frames)
+            used = with_tilt and tilt != 'off'
+            assert node.library.observes_tilt == used
+            streams[with_tilt] = np.mean(np.array(probe.labels[-30:]) == 'kickLFront1Reps')
+        finally:
+            probe.close()
+            node.destroy_node()
+    if tilt != 'on':
+        assert streams[False] == 0.0                 # the joints alone: a squat, not a kick
+    if tilt != 'off':
+        assert streams[True] == 1.0                  # the kick's tilt decides

@@ -63,6 +63,7 @@ from fhmm_ros.core.continuous import ContinuousScorer
 from fhmm_ros.core.durations import stored_or_final_end_weights
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.label_map import LabelMap
+from fhmm_ros.core.tilt import tilt_columns
 import numpy as np
 
 UNKNOWN = 'unknown'
@@ -238,7 +239,8 @@ class StreamRecognizer:
         self.boundaries = boundaries if mode == 'segment' else 'gap'
         models = [m.model for m in library]
         # joint positions -> what the models observe (velocities restart with each segment)
-        self._features = getattr(library, 'features', FeatureMap()).online(self.rate)
+        self._features = getattr(library, 'features', FeatureMap()).online(
+            self.rate, tilt_columns(getattr(library, 'joint_names', ())))
         # how a frame is scored under a state: the models' Gaussians or the library's emission
         emission = getattr(library, 'emission', None)
         if mode == 'window':

@@ -36,8 +36,10 @@ from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, StreamRecognizer, UNKNOWN
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.label_map import fit_label_map
 from fhmm_ros.core.scoring import Emission
+from fhmm_ros.core.tilt import is_tilt, WITHOUT_TILT
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
+from fhmm_ros.mocap.motion import Motion
 from fhmm_ros.training.tempo import check_speeds as tempo_speeds
 import numpy as np
 from scipy.optimize import minimize
@@ -102,6 +104,7 @@ class Settings:
     init: str = 'random'           # how EM starts an HMM: 'random' or 'segments' (core.hmm)
     floor_relative: float = None   # floors per feature: this x its variance, >= min_covar
     speeds: tuple = None           # EM also sees each take replayed at these speeds (tempo)
+    tilt: float = None             # the body tilt channels, times this weight (None: not)
 
     def __post_init__(self):
         if self.speeds is not None:     # a list from JSON: one hashable, canonical tuple
@@ -115,7 +118,8 @@ class Settings:
     @property
     def features(self):
         """Return the FeatureMap the fold libraries observe."""
-        return FeatureMap(self.velocity_span, self.velocity_weight)
+        return FeatureMap(self.velocity_span, self.velocity_weight,
+                          1.0 if self.tilt is None else self.tilt)
 
     @property
     def name(self):
@@ -135,6 +139,8 @@ class Settings:
             name += f', {self.init} init'
         if self.speeds is not None:
             name += ', tempos x' + '/'.join(f'{v:g}' for v in self.speeds)
+        if self.tilt is not None:
+            name += f', body tilt x{self.tilt:g}'
         if self.emission_dof is not None:
             name += f', Student-t {self.emission_dof:g}'
         return name
@@ -158,6 +164,8 @@ class Settings:
             del out['speeds']
         else:
             out['speeds'] = list(self.speeds)
+        if self.tilt is None:
+            del out['tilt']
         return out
 
     def training_record(self):
@@ -186,6 +194,8 @@ class Settings:
             args += ['--min-covar-relative', f'{self.floor_relative:g}']
         if self.speeds is not None:
             args += ['--speeds'] + [f'{v:g}' for v in self.speeds]
+        if self.tilt is not None:
+            args += ['--body-tilt', f'{self.tilt:g}']
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
@@ -193,7 +203,7 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', then +v4[x0.1] +t5 +d7 +r +seg +x0.8,1.25.
+    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', then +v4[x0.1] +t5 +d7 +r +seg +x0.8,1.25 +b2.
 
     Iterations and seed come from the caller; @FLOORrFRACTION floors each feature's variance
     at FRACTION x its variance over the training frames, never below FLOOR (a tiny FLOOR, e.g.
@@ -205,17 +215,18 @@ def parse_settings(text):
     moves each training performer onto one neutral pose before training
     (fhmm_ros.training.recentre); +seg starts EM from equal runs of each take instead of at
     random (GaussianHMM init 'segments'); +xS1,S2,... also trains on every take replayed at
-    those speed factors (fhmm_ros.training.tempo).
+    those speed factors (fhmm_ros.training.tempo); +bWEIGHT adds the body tilt channels
+    (fhmm_ros.core.tilt), times WEIGHT, to what the models observe.
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)(?:r([0-9.eE-]+))?'
                          r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
-                         r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?(?:\+x([0-9.,eE]+))?',
-                         text.strip())
+                         r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?(?:\+x([0-9.,eE]+))?'
+                         r'(?:\+b([0-9.eE]+))?', text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
-    kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg, speeds = \
-        match.groups()
+    (kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg, speeds,
+     tilt) = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
@@ -238,6 +249,10 @@ def parse_settings(text):
             out['speeds'] = tempo_speeds([float(v) for v in speeds.split(',') if v])
         except ValueError as exc:
             raise ValueError(f'setting {text!r}: {exc}') from None
+    if tilt is not None:
+        if not float(tilt) > 0:
+            raise ValueError(f'setting {text!r}: the tilt weight must be positive')
+        out['tilt'] = float(tilt)
     return out
 
 
@@ -250,14 +265,45 @@ def performer_of(name):
     return match.group(1)
 
 
-def load_takes(root, rate=30.0):
-    """Load a dataset as a list of (label, take name, performer, (T, D) positions)."""
+def load_takes(root, rate=30.0, tilt=False):
+    """
+    Load a dataset as a list of (label, take name, performer, (T, D) positions, Motion).
+
+    tilt: the body tilt channels follow the joints (mocap.tilt); candidates that do not
+    observe them get the takes without (with_channels).
+    """
     from fhmm_ros.training.data import dataset_motions, take_name
     out = []
-    for label, motions in sorted(dataset_motions(root, rate).items()):
+    for label, motions in sorted(dataset_motions(root, rate, tilt=tilt).items()):
         for m in motions:
             name = take_name(m)
             out.append((label, name, performer_of(name), np.asarray(m.positions), m))
+    return out
+
+
+def with_channels(takes, settings):
+    """
+    Return takes as settings observe them: without the tilt channels unless settings.tilt.
+
+    Takes without tilt channels are returned as they are, and refused (ValueError) when the
+    settings observe the tilt. The joints' columns are the same floats either way, so the
+    fold libraries' cache keys do not change.
+    """
+    names = takes[0][4].joint_names if takes else ()
+    tilted = [i for i, n in enumerate(names) if is_tilt(n)]
+    if settings.tilt is not None:
+        if not tilted:
+            raise ValueError(f'{settings.name} observes the body tilt; load the takes with '
+                             'tilt=True (evaluate_lopo does for a +b setting)')
+        return takes
+    if not tilted:
+        return takes
+    keep = [i for i, n in enumerate(names) if not is_tilt(n)]
+    out = []
+    for label, name, who, X, m in takes:
+        X = np.ascontiguousarray(np.asarray(X)[:, keep])
+        out.append((label, name, who, X, Motion(tuple(m.joint_names[i] for i in keep), X,
+                                                m.rate, m.label, m.source)))
     return out
 
 
@@ -823,11 +869,12 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
               'publish_rate_hz': PUBLISH_RATE_HZ, 'label_map': bool(label_map)}
     inner_rank = {}
     for p in who:
-        train = [t for t in takes if t[2] != p]
-        test = [t for t in takes if t[2] == p]
-        fold = report['folds'][p] = {'train': performers(train), 'results': {}}
+        train_all = [t for t in takes if t[2] != p]
+        test_all = [t for t in takes if t[2] == p]
+        fold = report['folds'][p] = {'train': performers(train_all), 'results': {}}
         for settings in candidates:
             say(f'fold {p}: {settings.name}: training (or cache)')
+            train, test = with_channels(train_all, settings), with_channels(test_all, settings)
             inner = heldout(train, settings, cache, jobs, seed=seed)
             lib = fold_library(train, settings, cache, jobs)
             for norm in normalisers:
@@ -874,11 +921,12 @@ def screen(takes, candidates, windows=(2.0,), cache='/tmp/lopo_cache', jobs=1, s
     say = progress or (lambda text: None)
     report = {'performers': performers(takes), 'screen': True, 'folds': {}, 'inner_sums': {}}
     for p in report['performers']:
-        train = [t for t in takes if t[2] != p]
-        test = [t for t in takes if t[2] == p]
+        train_all = [t for t in takes if t[2] != p]
+        test_all = [t for t in takes if t[2] == p]
         fold = report['folds'][p] = {}
         for settings in candidates:
             say(f'fold {p}: {settings.name}: training (or cache)')
+            train, test = with_channels(train_all, settings), with_channels(test_all, settings)
             inner = heldout(train, settings, cache, jobs, seed=seed)
             lib = fold_library(train, settings, cache, jobs)
             truth = np.array([lib.labels.index(t[0]) for t in test])
@@ -956,10 +1004,13 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
     holds it ('window_map') only if it beats the scores' argmax cross-fitted over the folds,
     and its figures either way ('window_map_figures').
     """
+    takes = with_channels(takes, settings)
     folds = heldout(takes, settings, cache, jobs, window_s, seed)
     calib = calibrate(folds, normaliser, window_s, seed, jobs, label_map)
     labels = folds[0]['lib'].labels
     extra = {}
+    if settings.tilt is not None:          # streams without the tilt: the joints alone
+        extra[WITHOUT_TILT] = calibration_without_tilt(folds, normaliser, window_s, seed, jobs)
     if calib['window_map'] is not None:
         extra['window_map'] = calib['window_map'].record()
     if calib['window_map_figures'] is not None:
@@ -976,6 +1027,30 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
             'thresholds from the held-out scores of the folds trained on all but one '
             'performer',
             'train_arguments': settings.train_arguments()}
+
+
+def joints_alone(fold):
+    """Return a heldout() fold scored on the joints alone: its library's marginal, no tilt."""
+    lib = fold['lib'].marginal(fold['lib'].joints)
+    takes = with_channels(fold['takes'], Settings())
+    return {**fold, 'lib': lib, 'takes': takes, 'scores': take_scores(lib, takes)}
+
+
+def calibration_without_tilt(folds, normaliser, window_s=2.0, seed=0, jobs=1):
+    """
+    Return the calibration of a tilt library's joints alone, from the same folds' libraries.
+
+    A stream without the tilt channels is scored by the library's marginal (Library.
+    for_channels), whose scores differ from the full models'; its offsets, thresholds, cut
+    lag and switching parameters come from the folds' held-out takes scored that way. Stored
+    in the 'recognition' record under WITHOUT_TILT; Library.marginal applies it.
+    """
+    calib = calibrate([joints_alone(f) for f in folds], normaliser, window_s, seed, jobs)
+    labels = folds[0]['lib'].labels
+    return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
+            'threshold': {k: float(v) for k, v in calib['threshold'].items()},
+            'lag_s': calib['lag_s'], 'continuous': calib['continuous'],
+            'segment_switching': calib['segment_switching']}
 
 
 def check_trained_as(lib, settings):
@@ -1012,6 +1087,10 @@ def check_trained_as(lib, settings):
         if (None if speeds is None else tempo_speeds(speeds)) != settings.speeds:
             raise ValueError(f'{lib.path}: model {m.label!r} was trained at speeds {speeds} '
                              f'(tempo), unlike the calibrated {settings.name}')
+        if m.features != settings.features or lib.observes_tilt != (settings.tilt is not None):
+            raise ValueError(f'{lib.path}: model {m.label!r} observes '
+                             f'{m.features.describe()} (body tilt: {lib.observes_tilt}), '
+                             f'unlike the calibrated {settings.name}')
 
 
 def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,

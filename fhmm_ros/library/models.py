@@ -10,9 +10,13 @@ import pathlib
 
 from fhmm_ros.core import FactorialHMM
 from fhmm_ros.core.features import FeatureMap
+from fhmm_ros.core.marginal import marginal
 from fhmm_ros.core.scoring import Emission
+from fhmm_ros.core.tilt import is_tilt, joint_channels, tilt_columns, WITHOUT_TILT
 from fhmm_ros.library.errors import LibraryError
 import numpy as np
+
+RECOGNITION = 'recognition'    # the index record of the recognizer's calibration (core.engine)
 
 
 @dataclass(frozen=True, eq=False)
@@ -31,7 +35,7 @@ class MotionModel:
 
     def observations(self, X):
         """Return what the model observes of (T, J) positions in joint_names order."""
-        return self.features.transform(X, self.rate_hz)
+        return self.features.transform(X, self.rate_hz, tilt_columns(self.joint_names))
 
     def score(self, Y):
         """Return log P(Y | model) of observations Y (T, F), frames scored by `emission`."""
@@ -126,7 +130,66 @@ class Library:
 
     def observations(self, X):
         """Return what the models observe of (T, J) positions in the library's joint order."""
-        return self.features.transform(X, self.rate_hz)
+        return self.features.transform(X, self.rate_hz, tilt_columns(self.joint_names))
+
+    @property
+    def observes_tilt(self):
+        """Tell whether the models observe the body tilt channels (core.tilt) beside joints."""
+        return any(is_tilt(n) for n in self.joint_names)
+
+    @property
+    def joints(self):
+        """Return the channel names that are joints: every one but the tilt channels."""
+        return joint_channels(self.joint_names)
+
+    def marginal(self, channels):
+        """
+        Return this library observing only `channels`, the others integrated out (exactly).
+
+        channels: names out of joint_names, kept in the library's order (e.g. lib.joints to
+        score or generate joints alone with a library that also observes the tilt). Each
+        model is core.marginal's; provenance and records are kept, and the records name the
+        channels left out under 'marginal_of' (not saved: a view for scoring and generation).
+        When only tilt channels are left out, the recognition record's calibration of the
+        joints alone (its WITHOUT_TILT part, if any) replaces the full models' one.
+        """
+        wanted = set(channels)
+        unknown = sorted(wanted - set(self.joint_names))
+        if unknown:
+            raise KeyError(f'the library has no channels {unknown}')
+        if wanted == set(self.joint_names):
+            return self
+        keep = [i for i, n in enumerate(self.joint_names) if n in wanted]
+        names = tuple(self.joint_names[i] for i in keep)
+        J = len(self.joint_names)
+        columns = keep if self.features.identity else keep + [J + i for i in keep]
+        models = [replace(m, model=marginal(m.model, columns), joint_names=names)
+                  for m in self.models]
+        records = dict(self.records)
+        dropped = [n for n in self.joint_names if n not in wanted]
+        records['marginal_of'] = dropped
+        calibration = dict(records.get(RECOGNITION) or {})
+        alone = calibration.pop(WITHOUT_TILT, None)
+        if alone is not None and all(is_tilt(n) for n in dropped):
+            records[RECOGNITION] = {**calibration, **alone}     # calibrated on the joints
+        elif alone is not None:
+            records[RECOGNITION] = calibration
+        return Library(models, path=self.path, attribution=self.attribution, records=records)
+
+    def for_channels(self, names):
+        """
+        Return the library that scores a stream carrying channels `names`.
+
+        Itself when every channel it observes is there; when only tilt channels are missing,
+        its marginal over the channels that are (the joints alone); else KeyError naming
+        the missing joints (as columns does).
+        """
+        present = set(names)
+        missing = [n for n in self.joint_names if n not in present]
+        if missing and all(is_tilt(n) for n in missing):
+            return self.marginal([n for n in self.joint_names if n in present])
+        self.columns(names)                   # raises KeyError for missing joints
+        return self
 
     def __len__(self):
         """Return the number of models."""

@@ -16,6 +16,7 @@ import json
 import pathlib
 import shutil
 
+from fhmm_ros.core.tilt import TILT_CHANNELS
 import numpy as np
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
@@ -194,15 +195,19 @@ def _positions(path, topic, samples, joint_names):
     return bag_ns, stamp_ns, positions
 
 
-def load_bag(path, topic=JOINT_TOPIC, rate=30.0, label=None, joint_names=None):
+def load_bag(path, topic=JOINT_TOPIC, rate=30.0, label=None, joint_names=None, tilt=False):
     """
     Read JointStates from a bag as Motions of the humanoid at `rate` Hz (see module doc).
 
     Joints are matched by name (any order, extra joints ignored, a missing one is an error).
     Frames are timed by header stamps, or by bag timestamps when any stamp is zero, and
-    resampled onto a regular grid from each segment's first frame.
+    resampled onto a regular grid from each segment's first frame. joint_names: default the
+    robot's; tilt: the body tilt channels (core.tilt, e.g. from mocap2bag --tilt) follow them
+    (a bag without them is then an error naming them).
     """
     joint_names = tuple(joint_names) if joint_names is not None else load_robot().joint_names
+    if tilt:
+        joint_names += tuple(n for n in TILT_CHANNELS if n not in joint_names)
     samples, labels = _read(path, topic)
     if not samples:
         raise BagError(path, None, f'topic {topic!r} has no messages')

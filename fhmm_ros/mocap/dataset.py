@@ -8,11 +8,15 @@ HDM_bd_squat1Reps_001_120.amc, 01.asf for 01_02.amc, never 01.asf for 010_02.amc
 """
 import pathlib
 
+from fhmm_ros.core.tilt import TILT_CHANNELS
+import numpy as np
+
 from .amc import read_amc
 from .asf import read_asf
 from .errors import AmcError, MocapError
 from .motion import Motion
 from .retarget import load_map, retarget as _map_retarget
+from .tilt import take_tilt
 from .timebase import resample_regular, unwrap
 
 # Acclaim .amc files carry no frame rate; HDM05 and CMU both capture at 120 Hz.
@@ -75,7 +79,8 @@ def _check_method(method):
 
 
 def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
-                source_rate=ACCLAIM_RATE, retarget='ik', retargeter=None, cache=True):
+                source_rate=ACCLAIM_RATE, retarget='ik', retargeter=None, cache=True,
+                tilt=False):
     """
     Load one .amc take as a Motion of the humanoid at `rate` Hz.
 
@@ -85,7 +90,8 @@ def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
     HDM05 -> OP3) at the source rate and resamples; retargeter replaces the default
     IKRetargeter (other weights). Malformed files raise a MocapError. cache: the default
     retargeter's solutions are kept on disk (mocap.take_cache) unless False; a folder puts
-    them there instead of the default one.
+    them there instead of the default one. tilt: the body tilt channels (core.tilt, from the
+    root's orientation; mocap.tilt) follow the joints as two more columns.
     """
     method = _check_method(retarget)
     path = pathlib.Path(path)
@@ -110,6 +116,13 @@ def load_motion(path, rate=30.0, label=None, skeleton=None, mapping=None,
         # unwrap again at the new rate: fewer frames may turn a fast spin into a jump above pi
         positions = unwrap(resample_regular(_map_retarget(amc, mapping), source_rate, rate))
         names = mapping.robot.joint_names
+    if tilt:
+        channels = take_tilt(read_amc(path, skeleton), rate, source_rate)
+        if len(channels) != len(positions):
+            raise AmcError(path, None, f'{len(channels)} tilt frames for {len(positions)} '
+                           'frames of joint angles')
+        positions = np.hstack([positions, channels])
+        names = tuple(names) + TILT_CHANNELS
     return Motion(joint_names=names, positions=positions, rate=rate,
                   label=label if label is not None else path.parent.name, source=str(path))
 
@@ -132,8 +145,8 @@ def takes(folder):
 
 
 def load_takes(paths, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, _skeletons=None,
-               retarget='ik', cache=True):
-    """Load .amc takes as Motions labelled by folder, reading each skeleton once."""
+               retarget='ik', cache=True, tilt=False):
+    """Load .amc takes as Motions labelled by folder, reading each skeleton once (load_motion)."""
     _check_method(retarget)
     if retarget == 'map':
         mapping = mapping if mapping is not None else load_map()
@@ -147,12 +160,13 @@ def load_takes(paths, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, _skelet
         if asf not in skeletons:
             skeletons[asf] = read_asf(asf)
         motions.append(load_motion(take, rate=rate, skeleton=skeletons[asf], mapping=mapping,
-                                   source_rate=source_rate, retarget=retarget, cache=cache))
+                                   source_rate=source_rate, retarget=retarget, cache=cache,
+                                   tilt=tilt))
     return motions
 
 
 def load_dataset(root, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, retarget='ik',
-                 cache=True):
+                 cache=True, tilt=False):
     """Load every take under root as {label: [Motion, ...]}, labels and takes sorted by name."""
     _check_method(retarget)
     if retarget == 'map':
@@ -160,5 +174,5 @@ def load_dataset(root, rate=30.0, mapping=None, source_rate=ACCLAIM_RATE, retarg
     skeletons = {}
     return {folder.name: load_takes(takes(folder), rate=rate, mapping=mapping,
                                     source_rate=source_rate, _skeletons=skeletons,
-                                    retarget=retarget, cache=cache)
+                                    retarget=retarget, cache=cache, tilt=tilt)
             for folder in class_folders(root)}

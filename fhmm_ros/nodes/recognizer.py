@@ -22,6 +22,7 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from fhmm_ros.core.engine import (BOUNDARIES, calibration, MODES, RECORD, Rejected,
                                   StreamRecognizer)
+from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.library import load_library
 from fhmm_ros.nodes import common
 import numpy as np
@@ -35,6 +36,7 @@ from std_srvs.srv import Trigger
 REASONS = ('length_mismatch', 'duplicate_names', 'missing_joints', 'non_finite',
            'out_of_range', 'stamp_not_increasing', 'internal_error')
 LIVE_MODES = ('window', 'continuous')   # modes publishing at publish_rate_hz
+TILT_MODES = ('auto', 'on', 'off')     # body_tilt: how a library observing the tilt scores
 FROM_LIBRARY = -1e9     # threshold default: the library's calibrated one (or never unknown)
 DEFAULT_WINDOW_S = 2.0  # window_s when neither the parameter nor the library gives one
 
@@ -94,19 +96,22 @@ class Recognizer(Node):
                   'as out_of_range', low=0.0, high=1e9)
         p.declare('diagnostics_period_s', 1.0, 'Period of /diagnostics reports', read_only=True,
                   low=0.05, high=3600.0)
+        p.declare('body_tilt', 'auto', f'A library that observes the body tilt (channels '
+                  f'{", ".join(TILT_CHANNELS)} of joint_states): auto = use them if the first '
+                  'accepted message has them, else score the joints alone (the models with '
+                  'the tilt integrated out, calibrated on joints alone); on = require them; '
+                  'off = joints alone. No effect on a library without tilt',
+                  read_only=True, choices=TILT_MODES)
         common.declare_qos(p, 'qos', 'joint_states subscription', 'best_effort', 100)
         self.params = p
-        self.library = load_library(p.get('models_dir') or None)
+        self.full_library = load_library(p.get('models_dir') or None)
+        tilt = p.get('body_tilt') if self.full_library.observes_tilt else 'on'
+        self._tilt_pending = tilt == 'auto'       # decided by the first accepted message
+        self.library = (self.full_library if tilt == 'on' else
+                        self.full_library.marginal(self.full_library.joints))
         record = self.library.records.get(RECORD) or {}
         self.window_s = p.get('window_s') or float(record.get('window_s', DEFAULT_WINDOW_S))
-        scales = list(p.get('window_scales'))
-        self.engine = StreamRecognizer(
-            self.library, mode=p.get('mode'), window_s=self.window_s,
-            window_scales=None if scales == [0.0] else scales,
-            n_filters=p.get('n_filters'), gap_s=p.get('gap_s'),
-            min_duration_s=p.get('min_duration_s'), threshold=self._threshold(p.get('threshold')),
-            boundaries=p.get('boundaries'), hold_s=p.get('hold_s'),
-            label_map=None if p.get('label_map') else False)
+        self.engine = self._make_engine()
         self.log_period = p.get('log_period_s')
         self._logged_label, self._logged_at = None, -math.inf
         self.max_abs = p.get('max_abs_position')
@@ -142,11 +147,36 @@ class Recognizer(Node):
             + (f' x {list(self.engine.window_scales)}' if len(self.engine.window_scales) > 1
                else '')
             + (', label map' if self.engine.label_map is not None else '')
+            + (f', body tilt {p.get("body_tilt")}' if self.full_library.observes_tilt else '')
             + f', threshold {self.engine.threshold:.4g}'
             + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else '')
             + (f' {self.engine.continuous}' if self.engine.boundaries == 'switching' else '')
             + (f', continuous {self.engine.continuous}' if p.get('mode') == 'continuous'
                else ''))
+
+    def _make_engine(self):
+        """Return the stream engine of self.library with the node's parameters."""
+        p = self.params
+        scales = list(p.get('window_scales'))
+        return StreamRecognizer(
+            self.library, mode=p.get('mode'), window_s=self.window_s,
+            window_scales=None if scales == [0.0] else scales,
+            n_filters=p.get('n_filters'), gap_s=p.get('gap_s'),
+            min_duration_s=p.get('min_duration_s'), threshold=self._threshold(p.get('threshold')),
+            boundaries=p.get('boundaries'), hold_s=p.get('hold_s'),
+            label_map=None if p.get('label_map') else False)
+
+    def _decide_tilt(self, names):
+        """body_tilt auto: the first message carrying the tilt channels gets the full models."""
+        self._tilt_pending = False
+        if all(n in names for n in TILT_CHANNELS):
+            self.library = self.full_library
+            self.engine = self._make_engine()
+            self._columns.clear()
+            how = 'the joints and the body tilt'
+        else:
+            how = 'the joints alone (no body tilt channels in joint_states)'
+        self.get_logger().info(f'body_tilt auto: scoring {how}')
 
     # -- parameters --------------------------------------------------------------------------
     def _threshold(self, value):
@@ -186,6 +216,8 @@ class Recognizer(Node):
         if columns is None:
             if len(set(names)) != len(names):
                 raise Rejected('duplicate_names', 'a joint name appears twice')
+            if self._tilt_pending:
+                self._decide_tilt(names)
             try:
                 columns = self.library.columns(names)
             except KeyError as exc:

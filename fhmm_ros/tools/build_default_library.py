@@ -106,7 +106,7 @@ def calibrate(out, data, s, cache, jobs):
                              states_per_s=s.get('states_per_s'),
                              recentre=_recentre(s), init=s.get('init') or 'random',
                              floor_relative=s.get('min_covar_relative'),
-                             speeds=s.get('speeds'))
+                             speeds=s.get('speeds'), tilt=s.get('body_tilt'))
     window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,
@@ -140,7 +140,8 @@ def main(argv=None):
     start = time.perf_counter()
     try:
         data = {k: [(take_name(m), m) for m in v]
-                for k, v in dataset_motions(data_root, s['rate_hz']).items()}
+                for k, v in dataset_motions(data_root, s['rate_hz'],
+                                            tilt=s.get('body_tilt') is not None).items()}
         with runner_of(args) as runner:
             lib = train_with_settings(data, args.out, s, jobs=runner, progress=not args.quiet,
                                       attribution=ATTRIBUTION, description=description(s))

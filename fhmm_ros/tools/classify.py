@@ -14,6 +14,7 @@ import json
 import pathlib
 import sys
 
+from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.library import load_library
 import numpy as np
 
@@ -21,29 +22,35 @@ import numpy as np
 _MAPS = {}
 
 
-def motions_of(path, rate):
-    """Return [(segment index or None, Motion)] for an .amc take or a rosbag2 bag."""
+def motions_of(path, rate, tilt=False):
+    """Return [(segment index or None, Motion)] for an .amc take (with tilt) or a bag."""
     path = pathlib.Path(path)
     if (path / 'metadata.yaml').is_file() or path.suffix in ('.db3', '.mcap'):
-        from fhmm_ros.mocap import load_bag
-        motions = load_bag(path, rate=rate)
+        from fhmm_ros.mocap import BagError, load_bag
+        try:
+            motions = load_bag(path, rate=rate, tilt=tilt)
+        except BagError as exc:           # a bag without the tilt: the joints alone
+            if not tilt or not any(n in str(exc) for n in TILT_CHANNELS):
+                raise
+            motions = load_bag(path, rate=rate)
         return [(k if len(motions) > 1 else None, m) for k, m in enumerate(motions)]
     from fhmm_ros.mocap import load_map, load_motion
     if 'default' not in _MAPS:       # parsing the retargeting map once saves 50 ms a take
         _MAPS['default'] = load_map()
-    return [(None, load_motion(path, rate=rate, mapping=_MAPS['default']))]
+    return [(None, load_motion(path, rate=rate, mapping=_MAPS['default'], tilt=tilt))]
 
 
 def classify_file(lib, path):
     """Return the JSON-ready result dicts of one input file."""
     results = []
-    for segment, motion in motions_of(path, lib.rate_hz):
+    for segment, motion in motions_of(path, lib.rate_hz, lib.observes_tilt):
         try:
-            columns = lib.columns(motion.joint_names)
+            scorer = lib.for_channels(motion.joint_names)     # no tilt: the joints alone
+            columns = scorer.columns(motion.joint_names)
         except KeyError as exc:
             raise ValueError(f'{path}: {exc.args[0]}') from None
         X = np.asarray(motion.positions)[:, columns]
-        label, scores = lib.classify(X)
+        label, scores = scorer.classify(X)
         result = {'file': str(path), 'label': label, 'log_likelihoods': scores}
         if segment is not None:
             result['segment'] = segment

@@ -95,7 +95,7 @@ def main(argv=None):
     if args.screen:
         return screen(args, candidates, say, start)
     try:
-        takes = lopo.load_takes(args.data)
+        takes = lopo.load_takes(args.data, tilt=any(c.tilt is not None for c in candidates))
         cache = args.cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
         report = lopo.run(takes, candidates, args.normalisers, args.windows, cache,
                           args.jobs, args.seed, say, label_map=args.label_map)
@@ -126,8 +126,9 @@ def screen(args, candidates, say, start):
         parser().error('--screen takes no --normalisers, --label-map, --calibrate or --merge')
     try:
         cache = lopo.FoldCache(args.cache, args.reuse_stale_cache)
-        report = lopo.screen(lopo.load_takes(args.data), candidates, args.windows, cache,
-                             args.jobs, args.seed, say)
+        tilt = any(c.tilt is not None for c in candidates)
+        takes = lopo.load_takes(args.data, tilt=tilt)
+        report = lopo.screen(takes, candidates, args.windows, cache, args.jobs, args.seed, say)
     except (ValueError, OSError) as exc:
         print(f'evaluate_lopo: error: {exc}', file=sys.stderr)
         return 1

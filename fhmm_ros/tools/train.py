@@ -82,6 +82,11 @@ def parser():
                    'frames (default 0: positions only; the default library uses 4)')
     p.add_argument('--velocity-weight', type=float, default=0.1, metavar='SECONDS',
                    help='velocity (rad/s) x SECONDS is what the models see (default 0.1)')
+    p.add_argument('--body-tilt', type=float, default=None, metavar='WEIGHT',
+                   help='also observe the body tilt (which way is up, seen from the pelvis; '
+                   "two channels from each take's root orientation, fhmm_ros.core.tilt) "
+                   'times WEIGHT; .amc takes only, or bags that record the channels '
+                   '(default: joints only); see docs/training.md')
     p.add_argument('--emission-dof', type=float, default=None, metavar='DOF',
                    help='recognition scores each joint of a frame by a Student-t with DOF '
                    'degrees of freedom (fitted mean, variance as scale; robust to a joint a '
@@ -133,7 +138,9 @@ def parser():
 def _train(args, runner):
     """Load the data the arguments name and train the library they ask for."""
     data, data_name, licence, attribution = training_data.load_source(
-        args.source, args.bag, args.label, args.rate, args.labels)
+        args.source, args.bag, args.label, args.rate, args.labels,
+        tilt=args.body_tilt is not None)
+    data = training_data.with_tilt(data, args.body_tilt is not None)
     if args.attribution:
         attribution = pathlib.Path(args.attribution).read_text(encoding='utf-8')
     common = {'iterations': args.iterations, 'tol': args.tol, 'seed': args.seed,
@@ -141,7 +148,8 @@ def _train(args, runner):
               'licence': args.licence or licence or 'unspecified', 'attribution': attribution,
               'progress': not args.quiet, 'short_takes': args.short_takes,
               'min_covar': args.min_covar,
-              'features': FeatureMap(args.velocity_span, args.velocity_weight),
+              'features': FeatureMap(args.velocity_span, args.velocity_weight,
+                                     args.body_tilt or 1.0),
               'emission': Emission(args.emission_dof)}
     candidates = parse_specs(args.candidates, args.topology) if args.candidates else None
     if args.hybrid:

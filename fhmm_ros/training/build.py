@@ -100,7 +100,8 @@ def emission_of(settings):
 def features_of(settings):
     """Return the FeatureMap a settings dict asks for (no velocity keys: positions only)."""
     return FeatureMap(int(settings.get('velocity_span', 0)),
-                      float(settings.get('velocity_weight', 0.1)))
+                      float(settings.get('velocity_weight', 0.1)),
+                      float(settings.get('body_tilt') or 1.0))
 
 
 def states_of(data, states, states_per_s=None):

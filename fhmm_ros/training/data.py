@@ -9,7 +9,9 @@ import re
 import sys
 import zlib
 
+from fhmm_ros.core.tilt import is_tilt, TILT_CHANNELS, tilt_columns
 from fhmm_ros.core.topology import min_frames
+from fhmm_ros.mocap.motion import Motion
 import numpy as np
 
 LICENCE_SECTION = '## Licence and attribution'
@@ -25,13 +27,13 @@ def is_bag(path):
     return (pathlib.Path(path) / 'metadata.yaml').is_file()
 
 
-def dataset_motions(root, rate, labels=None):
-    """Load a dataset root as {label: [Motion]} (class folders of .amc takes)."""
+def dataset_motions(root, rate, labels=None, tilt=False):
+    """Load a dataset root as {label: [Motion]} (class folders of .amc takes; tilt: mocap)."""
     from fhmm_ros.mocap import find_skeleton, load_dataset, load_map, load_motion
     from fhmm_ros.mocap.asf import read_asf
     from fhmm_ros.mocap.dataset import class_folders, takes
     if not labels:
-        return load_dataset(root, rate=rate)
+        return load_dataset(root, rate=rate, tilt=tilt)
     folders = {f.name: f for f in class_folders(root)}
     missing = sorted(set(labels) - set(folders))
     if missing:
@@ -44,16 +46,16 @@ def dataset_motions(root, rate, labels=None):
             if asf not in skeletons:
                 skeletons[asf] = read_asf(asf)
             data[name].append(load_motion(take, rate=rate, label=name,
-                                          skeleton=skeletons[asf], mapping=mapping))
+                                          skeleton=skeletons[asf], mapping=mapping, tilt=tilt))
     return data
 
 
-def bag_motions(bags, label, rate):
+def bag_motions(bags, label, rate, tilt=False):
     """Load bags as {label: [Motion]}: all under `label`, or by their recorded labels."""
     from fhmm_ros.mocap import load_bag
     data = {}
     for bag in bags:
-        for k, motion in enumerate(load_bag(bag, rate=rate, label=label)):
+        for k, motion in enumerate(load_bag(bag, rate=rate, label=label, tilt=tilt)):
             name = label if label is not None else motion.label
             if name is None:
                 raise TrainingError(f'{bag}: frames without a recorded label; give --label')
@@ -61,21 +63,45 @@ def bag_motions(bags, label, rate):
     return data
 
 
-def bag_folder_motions(root, rate, labels=None):
+def bag_folder_motions(root, rate, labels=None, tilt=False):
     """Load <root>/<label>/<bag>/ folders as {label: [Motion]}."""
     data = {}
     for folder in sorted(p for p in pathlib.Path(root).iterdir() if p.is_dir()):
         if labels and folder.name not in labels:
             continue
         bags = sorted(p for p in folder.iterdir() if is_bag(p))
-        for name, items in bag_motions(bags, folder.name, rate).items():
+        for name, items in bag_motions(bags, folder.name, rate, tilt).items():
             data.setdefault(name, []).extend(items)
     if not data:
         raise TrainingError(f'{root}: no <label>/<bag>/ folders with rosbag2 bags')
     return data
 
 
-def load_source(source=None, bags=(), label=None, rate=30.0, labels=None):
+def with_tilt(data, wanted):
+    """
+    Return data {label: [(name, Motion)]} with the body tilt channels (core.tilt) or without.
+
+    wanted: every take must carry them (TrainingError naming one that does not); else they
+    are dropped where present, so a library observes the tilt only when asked to.
+    """
+    out = {}
+    for label, items in data.items():
+        out[label] = []
+        for name, m in items:
+            has = all(n in m.joint_names for n in TILT_CHANNELS)
+            if wanted and not has:
+                raise TrainingError(f'{label}: take {name} has no body tilt channels '
+                                    f'{list(TILT_CHANNELS)} (.amc takes have them; a bag only '
+                                    'if it recorded them)')
+            if not wanted and any(is_tilt(n) for n in m.joint_names):
+                keep = [i for i, n in enumerate(m.joint_names) if not is_tilt(n)]
+                m = Motion(tuple(m.joint_names[i] for i in keep),
+                           np.asarray(m.positions)[:, keep], m.rate, m.label, m.source)
+            out[label].append((name, m))
+    return out
+
+
+def load_source(source=None, bags=(), label=None, rate=30.0, labels=None, tilt=False):
     """
     Load a dataset folder, a folder of <label>/<bag>/, or bags: (data, name, licence, text).
 
@@ -84,16 +110,16 @@ def load_source(source=None, bags=(), label=None, rate=30.0, labels=None):
     """
     licence, attribution = None, None
     if bags:
-        data = bag_motions(bags, label, rate)
+        data = bag_motions(bags, label, rate, tilt)
         if labels:
             data = {k: v for k, v in data.items() if k in labels}
         return data, ', '.join(pathlib.Path(b).name for b in bags), None, None
     root = pathlib.Path(source)
     name = root.resolve().name
     if any(is_bag(p) for d in root.iterdir() if d.is_dir() for p in d.iterdir()):
-        return bag_folder_motions(root, rate, labels), name, None, None
+        return bag_folder_motions(root, rate, labels, tilt), name, None, None
     data = {k: [(take_name(m), m) for m in v]
-            for k, v in dataset_motions(root, rate, labels).items()}
+            for k, v in dataset_motions(root, rate, labels, tilt).items()}
     licence, attribution = licence_of(root)
     return data, name, licence, attribution
 
@@ -178,7 +204,8 @@ def observations(items, features=None):
     """Return the (T, F) arrays the models observe of takes [(take name, Motion)]."""
     if features is None:
         return [np.asarray(m.positions) for _, m in items]
-    return [features.transform(m.positions, m.rate) for _, m in items]
+    return [features.transform(m.positions, m.rate, tilt_columns(m.joint_names))
+            for _, m in items]
 
 
 def sequences_of(chosen, features=None):
