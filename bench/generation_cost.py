@@ -30,7 +30,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     p.add_argument('--repeat', type=int, default=3)
     args = p.parse_args(argv)
-    lib = load_library()
+    lib = load_library().without_tilt()     # the joints, as the robot and nodes see them
     lower, upper = limits_for(load_robot(), lib.joint_names)
     base = best_of(args.repeat, lambda: [old_default(m.model, lib.rate_hz, lower, upper)
                                          for m in lib])

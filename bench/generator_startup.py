@@ -40,7 +40,7 @@ READY = re.compile(r'motions ready in ([0-9.]+) s \((\d+) reused, (\d+) generate
 def stages(method):
     """Return {stage: seconds} of the node's start-up work for one method, in this process."""
     t0 = time.perf_counter()
-    lib = load_library()
+    lib = load_library().without_tilt()     # the joints, as the robot and nodes see them
     lower, upper = limits_for(load_robot(), lib.joint_names)
     t1 = time.perf_counter()
     paths = [path(m.model, method, m.provenance)[:, :len(lib.joint_names)] for m in lib]

@@ -42,7 +42,7 @@ def default_library(n_frames):
     from fhmm_ros.library import load_library
     from fhmm_ros.mocap import load_robot
     from fhmm_ros.core.trajectory import generate, limits_for
-    lib = load_library()
+    lib = load_library().without_tilt()     # the joints, as the robot and nodes see them
     lower, upper = limits_for(load_robot(), lib.joint_names)
     X = np.concatenate([generate(m.model, lib.rate_hz, lib.joint_names, lower, upper).positions
                         for m in lib])

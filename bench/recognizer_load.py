@@ -48,7 +48,7 @@ def motion_loop(rate_hz):
     from fhmm_ros.library import load_library
     from fhmm_ros.mocap import load_robot
     from fhmm_ros.core.trajectory import generate, limits_for
-    lib = load_library()
+    lib = load_library().without_tilt()     # the joints, as the robot and nodes see them
     lower, upper = limits_for(load_robot(), lib.joint_names)
     X = np.concatenate([generate(m.model, lib.rate_hz, lib.joint_names, lower, upper).positions
                         for m in lib])
@@ -184,7 +184,7 @@ def time_in_process(rate, mode, seconds=10.0):
     X = X[:int(rate * seconds)]
     stamps = 1000.0 + np.arange(len(X)) / rate
     rclpy.logging.set_logger_level('recognizer', rclpy.logging.LoggingSeverity.WARN)
-    engine = StreamRecognizer(load_library(), mode=mode)
+    engine = StreamRecognizer(load_library().without_tilt(), mode=mode)
     t0 = time.perf_counter()
     for t, y in zip(stamps, X):
         engine.push(t, y)

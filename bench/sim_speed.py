@@ -21,7 +21,7 @@ def main(argv=None):
     parser.add_argument('--labels', nargs='*', default=['squat1Reps', 'kickLFront1Reps',
                                                         'throwBasketball'])
     args = parser.parse_args(argv)
-    lib, robot = load_library(), load_robot()
+    lib, robot = load_library().without_tilt(), load_robot()
     plans = [plan_of(generated(lib, robot, label), robot) for label in args.labels]
     print(f'{"setting":<34} {"simulated s":>12} {"wall s":>8} {"x real time":>12}')
     for name, fixed in (('fixed base, controller + physics', True),

@@ -38,7 +38,7 @@ def test_log_likelihoods_are_per_frame(hdm05_root, capsys):
     classify.main([str(take)])
     row = json.loads(capsys.readouterr().out)
     lib = load_library()
-    X = lib.observations(load_motion(take).positions)    # what the models observe
+    X = lib.observations(load_motion(take, tilt=lib.observes_tilt).positions)   # observed
     expected = lib[row['label']].score(X) / len(X)    # frames scored by the library's emission
     assert row['log_likelihoods'][row['label']] == pytest.approx(expected)
 

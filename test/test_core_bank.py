@@ -150,7 +150,7 @@ def test_on_real_takes_the_exact_score_lies_within_each_value_and_its_gap(hdm05_
     paths = [takes(folder)[0] for folder in class_folders(hdm05_root)[::3]]
     bank = BankScorer(models)
     n_certified = 0
-    for motion in load_takes(paths, rate=lib.rate_hz):
+    for motion in load_takes(paths, rate=lib.rate_hz, tilt=lib.observes_tilt):
         X = lib.observations(motion.positions)
         bank.reset()
         for y in X:

@@ -367,7 +367,7 @@ def test_installed_generator_output_is_valid_for_a_controller(colcon_install, tm
     recorder = Recorder([])
     generator = start(colcon_install, 'generator', ['--ros-args', '-p', 'max_velocity:=6.0'],
                       tmp_path / 'generator.log')
-    lib = load_library()
+    lib = load_library().without_tilt()
     lower, upper = limits_for(load_robot(), lib.joint_names)
     try:
         assert recorder.wait(lambda: recorder.command.get_subscription_count() > 0, 30.0)

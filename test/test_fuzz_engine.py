@@ -15,7 +15,7 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 import numpy as np
 import pytest
 
-LIB = load_library()
+LIB = load_library().without_tilt()   # the joints alone, as a robot streams them
 RATE = LIB.rate_hz
 GAP_S = 0.5
 WINDOW_S = 1.0

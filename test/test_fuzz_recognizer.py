@@ -27,7 +27,7 @@ from test_nodes_support import joint_state
 
 pytestmark = pytest.mark.ros
 
-LIB = load_library()
+LIB = load_library().without_tilt()   # the joints alone, as a robot streams them
 NAMES = tuple(LIB.joint_names)
 LOWER, UPPER = limits_for(load_robot(), NAMES)
 CLEAN = generate(LIB['squat1Reps'].model, LIB.rate_hz, NAMES, LOWER, UPPER).positions

@@ -7,7 +7,7 @@ from fhmm_ros.mocap import load_robot
 import numpy as np
 import pytest
 
-LIB = load_library()
+LIB = load_library().without_tilt()   # the joints alone, as a robot streams them
 LOWER, UPPER = limits_for(load_robot(), LIB.joint_names)
 RATE = LIB.rate_hz
 

@@ -238,7 +238,7 @@ def test_missing_folder_or_index_is_a_clear_error(tmp_path):
 def test_default_library_has_every_hdm05_class_with_attribution():
     lib = load_library()
     assert len(lib) == 11 and 'squat1Reps' in lib
-    assert len(lib.joint_names) == 20 and lib.rate_hz == 30.0
+    assert len(lib.joints) == 20 and lib.rate_hz == 30.0
     assert 'CC BY-SA 3.0' in lib.attribution and 'Müller' in lib.attribution
     for m in lib:
         assert m.topology == 'left-to-right'   # kind and size: test_default_library.py

@@ -77,7 +77,7 @@ def test_example_builds_a_real_message(path):
 
 def test_joint_state_example_has_the_20_library_joints():
     _, msg = build(EXAMPLES / 'joint_states.yaml')
-    assert sorted(msg.name) == sorted(load_library().joint_names)
+    assert sorted(msg.name) == sorted(load_library().joints)
     assert len(msg.position) == 20
 
 
@@ -89,7 +89,7 @@ def test_likelihoods_example_names_the_default_models():
 
 def test_trajectory_example_is_valid_for_a_controller():
     _, msg = build(EXAMPLES / 'joint_trajectory.yaml')
-    lib = load_library()
+    lib = load_library().without_tilt()
     lower, upper = limits_for(load_robot(), lib.joint_names)
     check_trajectory(msg, lib.joint_names, lower, upper, max_velocity=6.0)
 

@@ -16,7 +16,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 pytestmark = pytest.mark.ros
 
-LIB = load_library()
+LIB = load_library().without_tilt()   # the joints alone, as a robot streams them
 LOWER, UPPER = limits_for(load_robot(), LIB.joint_names)
 RATE = LIB.rate_hz
 

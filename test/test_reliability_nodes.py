@@ -32,7 +32,7 @@ import yaml
 
 pytestmark = pytest.mark.ros
 
-LIB = load_library()
+LIB = load_library().without_tilt()   # the joints alone, as a robot streams them
 NAMES = LIB.joint_names
 LOWER, UPPER = limits_for(load_robot(), NAMES)
 RATE = LIB.rate_hz

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 mujoco = pytest.importorskip('mujoco')
-LIB = load_library()
+LIB = load_library().without_tilt()   # the joints alone, as a robot streams them
 ROBOT = load_robot()
 
 

@@ -176,6 +176,10 @@ class Library:
             records[RECOGNITION] = calibration
         return Library(models, path=self.path, attribution=self.attribution, records=records)
 
+    def without_tilt(self):
+        """Return the library scoring the joints alone: marginal(joints); itself without tilt."""
+        return self.marginal(self.joints)
+
     def for_channels(self, names):
         """
         Return the library that scores a stream carrying channels `names`.

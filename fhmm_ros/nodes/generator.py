@@ -103,7 +103,7 @@ class Generator(Node):
         self.params = p
         self.imitate = p.get('imitate')
         self.library = load_library(p.get('models_dir') or None)
-        self.library = self.library.marginal(self.library.joints)   # joints, not body tilt
+        self.library = self.library.without_tilt()   # joints, not body tilt
         robot = load_robot(p.get('robot') or None)
         lower, upper = limits_for(robot, self.library.joint_names)
         method = self.method = p.get('method')

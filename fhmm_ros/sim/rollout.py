@@ -39,7 +39,7 @@ def generated(library, robot, label, **settings):
     tests, bench/sim_speed.py and the per-class table all take their motions from here.
     """
     from fhmm_ros.core.trajectory import DEFAULT_METHOD, generate, LIMITS, limits_for
-    library = library.marginal(library.joints)      # a robot performs joints, not the tilt
+    library = library.without_tilt()      # a robot performs joints, not the tilt
     lower, upper = limits_for(robot, library.joint_names)
     m = library[label]
     defaults = {'method': DEFAULT_METHOD, 'provenance': m.provenance, **LIMITS}

@@ -52,7 +52,7 @@ def generated_motion(label, library, executed='fixed'):
     from fhmm_ros.mocap import load_robot
     from fhmm_ros.sim.robot_sim import RobotSim
     from fhmm_ros.sim.rollout import execute, generated, plan_of
-    lib = load_library(library)
+    lib = load_library(library).without_tilt()
     robot = load_robot()
     missing = [n for n in robot.joint_names if n not in lib.joint_names]
     if missing:

@@ -172,7 +172,7 @@ def main(argv=None):
     from fhmm_ros.mocap import load_robot
     from fhmm_ros.core.trajectory import limits_for
     try:
-        lib = load_library(args.models)
+        lib = load_library(args.models).without_tilt()   # it streams joints, as a robot
         labels = args.labels or lib.labels
         for label in labels:
             lib[label]
