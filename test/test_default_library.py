@@ -4,6 +4,7 @@ import pathlib
 from fhmm_ros.core.engine import RECORD
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
+from fhmm_ros.core.tilt import WITHOUT_TILT
 from fhmm_ros.library import load_library
 from fhmm_ros.training.build import default_settings
 import pytest
@@ -21,7 +22,14 @@ def test_default_library_has_the_settings_of_its_settings_file():
         assert m.provenance['max_iterations'] == s['iterations']
         assert 'durations' in m.provenance and 'end_states' in m.provenance
     assert lib.rate_hz == s['rate_hz']
-    assert lib.features == FeatureMap(s.get('velocity_span', 0), s.get('velocity_weight', 0.1))
+    assert lib.features == FeatureMap(s.get('velocity_span', 0), s.get('velocity_weight', 0.1),
+                                      s.get('body_tilt') or 1.0)
+    assert lib.observes_tilt == (s.get('body_tilt') is not None)
+    if lib.observes_tilt:          # streams without the tilt get their own calibration
+        alone = lib.records[RECORD][WITHOUT_TILT]
+        assert set(alone['threshold']) == {'window', 'segment', 'continuous'}
+        assert set(alone['offsets']) == set(lib.labels)
+        assert lib.without_tilt().records[RECORD]['threshold'] == alone['threshold']
     assert lib.emission == Emission(s.get('emission_dof'))
 
 
@@ -50,7 +58,8 @@ def test_shipped_config_leaves_window_and_threshold_to_the_library(ros_with_conf
     from fhmm_ros.nodes.recognizer import Recognizer
     node = Recognizer(context=ros_with_config)
     try:
-        record = load_library().records[RECORD]
+        # body_tilt auto: until a message brings the tilt, the joints alone and their calibration
+        record = load_library().without_tilt().records[RECORD]
         assert node.window_s == pytest.approx(record['window_s'])
         assert node.engine.window_scales == tuple(record.get('window_scales', [1.0]))
         assert node.engine.threshold == pytest.approx(record['threshold']['window'])

@@ -245,4 +245,4 @@ def test_default_library_has_every_hdm05_class_with_attribution():
         assert m.licence == 'CC-BY-SA-3.0'
         assert m.provenance['iterations'] == 100 and m.provenance['seed'] == 0
         assert np.isfinite(m.provenance['final_log_likelihood'])
-    assert sum(os.path.getsize(m.file) for m in lib) < 200_000
+    assert sum(os.path.getsize(m.file) for m in lib) < 250_000   # 44 features: about 200 kB

@@ -17,6 +17,7 @@ min_covar: 0.03              # variance floor in rad^2 (chosen by leave-one-perf
 velocity_span: 4             # the models also observe joint velocities over 4 frames (LOPO)
 velocity_weight: 0.2         # seconds: velocity (rad/s) x 0.2 is what the models see
 emission_dof: 10             # recognition scores each joint by a Student-t of 10 dof (LOPO)
+body_tilt: 4.0               # the models also observe the body tilt channels x 4 (LOPO, session 14)
 data_name: HDM05
 licence: CC-BY-SA-3.0
 # The recognizer's calibration written into the index (fhmm_ros.experiments.lopo): unknown
@@ -28,38 +29,62 @@ recognition:
   window_s: 1.0
   window_scales: [1.0, 1.5, 3.0]   # window mode scores 1, 1.5 and 3 s windows together (LOPO)
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, Student-t 10 / none / window 1+1.5+3 s
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t 10 / none / window 1+1.5+3 s
+    # stage 6 (session 14): the body tilt channels (train --body-tilt, LOPO +bW), weights 0.5 to
+    # 8 beside none; the choice rule's terms from evaluate_lopo --screen (whole takes and window
+    # results, 1+1.5+3 s, argmax, nothing thresholded); segment and continuous modes not rerun
     figures:
-      take_accuracy: 0.984
+      take_accuracy: 1.0
       takes: 188
-      take_right: 185
-      take_accuracy_raw: 0.984
-      worst_class: sneak2StepsLStart
-      window_accuracy: 0.867
-      window_accuracy_thresholded: 0.8558
-      window_false_unknown: 0.0112
-      segment_accuracy: 0.8421
-      segments: 190
-      segment_take_accuracy: 0.9202
-      boundary_error_median_s: 0.15
-      segment_time_accuracy: 0.8275
-      true_boundaries: 164
-      boundary_within_0.5s: 0.9003
-      continuous_false_unknown: 0.0122
-      continuous_false_label: 0.9359
-      continuous_accuracy: 0.9057
-      continuous_accuracy_thresholded: 0.895
-      continuous_segment_accuracy: 0.9458
-      continuous_segments: 166
-      continuous_segment_take_accuracy: 0.9362
-      continuous_boundary_error_median_s: 0.0333
-      switching_segment_accuracy: 0.949
-      switching_segments: 157
-      switching_segment_take_accuracy: 0.883
-      switching_boundary_error_median_s: 0.0667
-      false_unknown_takes: 0.0053
-      false_label_takes: 0.9043
-      false_label_window: 0.9646
+      take_right: 188
+      window_accuracy: 0.9103
+      window_right: 1786
+      window_results: 1962
+      by_fold: {bd: {takes: 62/62, window: 0.921}, bk: {takes: 65/65, window: 0.889}, dg: {takes: 61/61, window: 0.933}}
+      # the same fold libraries on streams without the tilt (scored by their marginal models)
+      joints_alone: {take_right: 185, window_accuracy: 0.8588}
+    stage_6_tilt:
+      inner_sum: {none: 5.343, x0.5: 5.414, x1: 5.478, x2: 5.527, x4: 5.538, x8: 5.489}
+      outer:
+        none: {takes: 185, window: 0.867}
+        x0.5: {takes: 185, window: 0.893}
+        x1: {takes: 186, window: 0.894}
+        x2: {takes: 187, window: 0.897}
+        x4: {takes: 188, window: 0.910}
+        x8: {takes: 186, window: 0.901}
+      command: 'evaluate_lopo --screen --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25+bW --windows 1+1.5+3'
+    # the figures of stage 5's choice (no tilt), shipped in sessions 11-13, full protocol
+    before_tilt:
+        take_accuracy: 0.984
+        takes: 188
+        take_right: 185
+        take_accuracy_raw: 0.984
+        worst_class: sneak2StepsLStart
+        window_accuracy: 0.867
+        window_accuracy_thresholded: 0.8558
+        window_false_unknown: 0.0112
+        segment_accuracy: 0.8421
+        segments: 190
+        segment_take_accuracy: 0.9202
+        boundary_error_median_s: 0.15
+        segment_time_accuracy: 0.8275
+        true_boundaries: 164
+        boundary_within_0.5s: 0.9003
+        continuous_false_unknown: 0.0122
+        continuous_false_label: 0.9359
+        continuous_accuracy: 0.9057
+        continuous_accuracy_thresholded: 0.895
+        continuous_segment_accuracy: 0.9458
+        continuous_segments: 166
+        continuous_segment_take_accuracy: 0.9362
+        continuous_boundary_error_median_s: 0.0333
+        switching_segment_accuracy: 0.949
+        switching_segments: 157
+        switching_segment_take_accuracy: 0.883
+        switching_boundary_error_median_s: 0.0667
+        false_unknown_takes: 0.0053
+        false_label_takes: 0.9043
+        false_label_window: 0.9646
     # each fold picks by its inner folds among the stage-5 candidates and stage 4's windows
     nested:
       take_accuracy: 0.984

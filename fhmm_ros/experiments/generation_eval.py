@@ -39,10 +39,23 @@ def performer_of(name):
 
 
 def load_takes(data_root, rate=RATE_HZ):
-    """Return {label: [(take name, Motion)]} of a dataset root."""
+    """
+    Return {label: [(take name, Motion)]} of a dataset root.
+
+    With the body tilt channels when the default settings observe them (the fold libraries
+    train on them); generation and its scores use the joints alone (joints_of).
+    """
+    from fhmm_ros.training.build import default_settings
     from fhmm_ros.training.data import dataset_motions, take_name
+    tilt = default_settings().get('body_tilt') is not None
     return {label: [(take_name(m), m) for m in motions]
-            for label, motions in dataset_motions(data_root, rate).items()}
+            for label, motions in dataset_motions(data_root, rate, tilt=tilt).items()}
+
+
+def joints_of(data):
+    """Return {label: [(name, Motion)]} without the body tilt channels (what is generated)."""
+    from fhmm_ros.training.data import with_tilt
+    return with_tilt(data, False)
 
 
 def split(data, held_out):
@@ -69,7 +82,7 @@ def fold_library(data, held_out, cache, jobs=1, progress=False):
             m.model, [m.observations(mo.positions) for name, mo in training[m.label]
                       if name in m.provenance['takes']], m.rate_hz) for m in missing}
         lib = library.add_models(folder, [], provenance=stats)
-    return lib
+    return lib.without_tilt()
 
 
 # -- generation under test --------------------------------------------------------------------
@@ -177,7 +190,7 @@ def run(data_root, cache, jobs=1, progress=False, limits=None):
     for held_out in PERFORMERS:
         lib = fold_library(data, held_out, cache, jobs=jobs, progress=progress)
         lower, upper = limits_for(load_robot(), lib.joint_names)
-        train_part, test = split(data, held_out)
+        train_part, test = split(joints_of(data), held_out)
         folds[held_out] = evaluate_fold(lib, test, train_part, lower, upper, limits)
     return {'limits': limits, 'variants': list(VARIANTS), 'folds': folds}
 
@@ -273,7 +286,7 @@ def figure(data_root, cache, label, joints, path, held_out='dg',
     from fhmm_ros.core.trajectory import LIMITS, limits_for
     data = load_takes(data_root)
     lib = fold_library(data, held_out, cache)
-    _, test = split(data, held_out)
+    _, test = split(joints_of(data), held_out)
     m = lib[label]
     lower, upper = limits_for(load_robot(), lib.joint_names)
     outputs = {v: generated(m, v, lower, upper, LIMITS) for v in variants}

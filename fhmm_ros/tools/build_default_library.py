@@ -66,6 +66,9 @@ def description(s):
         floor += ', EM started from equal runs of each take'
     if s.get('recentre_by'):
         floor += ", each actor's takes moved onto one neutral pose"
+    if s.get('body_tilt') is not None:
+        floor += (f', also observing the body tilt (channels body_tilt_x, body_tilt_y, x '
+                  f'{s["body_tilt"]:g}; a stream without them is scored on the joints alone)')
     if s.get('emission_dof') is not None:
         floor += (f', recognition scoring each joint by a Student-t of {s["emission_dof"]:g} '
                   'degrees of freedom')

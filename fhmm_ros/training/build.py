@@ -19,7 +19,7 @@ from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.library.storage import MAX_CHAIN_STATES, MAX_JOINT_STATES
 from fhmm_ros.training import hybrid, recentre, tempo
 from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
-                                    TrainingError)
+                                    TrainingError, with_tilt)
 from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse_specs,
                                    relative_floor, with_floor)
 from fhmm_ros.training.jobs import runner_of, Task
@@ -78,8 +78,14 @@ def default_settings():
 
 def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=None,
                         description=None):
-    """Train a library with a settings dict shaped like default_settings() (train_library)."""
+    """
+    Train a library with a settings dict shaped like default_settings() (train_library).
+
+    body_tilt: every take must carry the tilt channels (TrainingError otherwise); without it
+    they are dropped, so the library observes the tilt exactly when its settings say so.
+    """
     s = settings
+    data = with_tilt(data, s.get('body_tilt') is not None)
     return train_library(
         data, out, kind=s['model'], chains=s['chains'], states=s['states'],
         topology=s['topology'], iterations=s['iterations'], tol=s['tol'], seed=s['seed'],

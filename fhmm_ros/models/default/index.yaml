@@ -5,17 +5,26 @@ schema_version: 1
 description: 'Default fhmm_ros library: one HMM (20 left-to-right states) per HDM05 class, all takes
   of actors bd, bk, dg at 30 Hz, 100 EM iterations, variance floor 0.03 rad^2, observing joint positions
   and velocities (over 4 frames, x 0.2 s), each take also replayed at x0.8/1.25 speed, EM started from
-  equal runs of each take, recognition scoring each joint by a Student-t of 10 degrees of freedom, seed
-  0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
+  equal runs of each take, also observing the body tilt (channels body_tilt_x, body_tilt_y, x 4; a stream
+  without them is scored on the joints alone), recognition scoring each joint by a Student-t of 10 degrees
+  of freedom, seed 0. Regenerate with python -m fhmm_ros.tools.build_default_library.'
 attribution: ATTRIBUTION.md
 recognition:
+  without_tilt:
+    offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
+      jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
+      sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
+    threshold: {segment: -21.461122790979626, window: -28.757187235514984, continuous: -35.665696965528674}
+    lag_s: 0.75
+    continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
+    segment_switching: {switch: 0.01, scale: 0.03, entry: start, end_switch: null}
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -21.99279682278541, window: -28.726061515504092, continuous: -35.8552319334982}
+  threshold: {segment: -23.066156321167306, window: -36.177397940854775, continuous: -42.59655284211876}
   lag_s: 0.75
   continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
-  segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
+  segment_switching: {switch: 1.0e-05, scale: 0.03, entry: uniform, end_switch: 0.01}
   normaliser: none
   window_s: 1.0
   window_scales: [1.0, 1.5, 3.0]
@@ -24,11 +33,33 @@ recognition:
     scores of the folds trained on all but one performer
   train_arguments: [--model, hmm, --states, '20', --iterations, '100', --seed, '0', --topology, left-to-right,
     --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2', --emission-dof,
-    '10', --init, segments, --speeds, '0.8', '1.25']
+    '10', --init, segments, --speeds, '0.8', '1.25', --body-tilt, '4']
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, Student-t 10 / none
-      / window 1+1.5+3 s
-    figures: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t
+      10 / none / window 1+1.5+3 s
+    figures:
+      take_accuracy: 1.0
+      takes: 188
+      take_right: 188
+      window_accuracy: 0.9103
+      window_right: 1786
+      window_results: 1962
+      by_fold:
+        bd: {takes: 62/62, window: 0.921}
+        bk: {takes: 65/65, window: 0.889}
+        dg: {takes: 61/61, window: 0.933}
+      joints_alone: {take_right: 185, window_accuracy: 0.8588}
+    stage_6_tilt:
+      inner_sum: {none: 5.343, x0.5: 5.414, x1: 5.478, x2: 5.527, x4: 5.538, x8: 5.489}
+      outer:
+        none: {takes: 185, window: 0.867}
+        x0.5: {takes: 185, window: 0.893}
+        x1: {takes: 186, window: 0.894}
+        x2: {takes: 187, window: 0.897}
+        x4: {takes: 188, window: 0.91}
+        x8: {takes: 186, window: 0.901}
+      command: evaluate_lopo --screen --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25+bW --windows 1+1.5+3
+    before_tilt: {take_accuracy: 0.984, takes: 188, take_right: 185, take_accuracy_raw: 0.984, worst_class: sneak2StepsLStart,
       window_accuracy: 0.867, window_accuracy_thresholded: 0.8558, window_false_unknown: 0.0112, segment_accuracy: 0.8421,
       segments: 190, segment_take_accuracy: 0.9202, boundary_error_median_s: 0.15, segment_time_accuracy: 0.8275,
       true_boundaries: 164, boundary_within_0.5s: 0.9003, continuous_false_unknown: 0.0122, continuous_false_label: 0.9359,
@@ -122,7 +153,7 @@ recognition:
 models:
 - label: depositFloorR
   file: depositFloorR.npz
-  sha256: df814d5299850800207e94380b40eae2cd4cf150ba806c33851bd4e0f0d68c35
+  sha256: 266e1b273868ad79257d57480f5f7e7572caf8fd6f469c85e64e007238efb5a9
   type: hmm
   chains: 1
   states: 20
@@ -131,8 +162,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -152,19 +183,19 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 31345.5990847614
-    final_log_likelihood_per_frame: 19.57876270128757
+    final_log_likelihood: 32012.195183677115
+    final_log_likelihood_per_frame: 19.99512503665029
     durations: {mean_frames: 88.94444444444444, std_frames: 14.99063493660189, min_frames: 64.0, max_frames: 116.0,
       mean_s: 2.964814814814815, std_s: 0.499687831220063, min_s: 2.1333333333333333, max_s: 3.8666666666666667,
       n_takes: 18}
     end_states:
-    - [16, 0.112868]
-    - [17, 0.273495]
-    - [18, 0.2803]
-    - [19, 0.333337]
+    - [16, 0.163718]
+    - [17, 0.169597]
+    - [18, 0.333351]
+    - [19, 0.333333]
 - label: elbowToKnee1RepsLelbowStart
   file: elbowToKnee1RepsLelbowStart.npz
-  sha256: 0a69cf302cc0de1aa7dfb89be29f79995f4022f80cad17981af5b24860485b3b
+  sha256: 1053e75e437131d1db979e6e497069fb06dc4a4b642ef27c74f322ede55a17ab
   type: hmm
   chains: 1
   states: 20
@@ -173,8 +204,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -197,19 +228,19 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 12608.146865792693
-    final_log_likelihood_per_frame: 18.623555193194523
+    final_log_likelihood: 13073.245370720515
+    final_log_likelihood_per_frame: 19.310554461920997
     durations: {mean_frames: 37.611111111111114, std_frames: 7.910182529772684, min_frames: 25.0, max_frames: 49.0,
       mean_s: 1.2537037037037038, std_s: 0.2636727509924228, min_s: 0.8333333333333334, max_s: 1.6333333333333333,
       n_takes: 18}
     end_states:
-    - [16, 0.181947]
-    - [17, 0.277769]
-    - [18, 0.373608]
-    - [19, 0.166675]
+    - [16, 0.222055]
+    - [17, 0.277728]
+    - [18, 0.3335]
+    - [19, 0.166717]
 - label: grabHighR
   file: grabHighR.npz
-  sha256: 9090eddfba6807bd464ba0d7e5bb7f887ca2071364507c82af69ceb9710ea739
+  sha256: 0461487a2f2fe52b6af66001a7abc3a29e3abc2a29ef48d891b6f7eb133d504e
   type: hmm
   chains: 1
   states: 20
@@ -218,8 +249,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -238,19 +269,19 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 22710.368090803862
-    final_log_likelihood_per_frame: 23.245003163565876
+    final_log_likelihood: 24429.9054704097
+    final_log_likelihood_per_frame: 25.005020952312897
     durations: {mean_frames: 61.0625, std_frames: 9.343906771260082, min_frames: 43.0, max_frames: 85.0,
       mean_s: 2.035416666666667, std_s: 0.31146355904200274, min_s: 1.4333333333333333, max_s: 2.8333333333333335,
       n_takes: 16}
     end_states:
     - [16, 0.0625]
-    - [17, 0.187496]
-    - [18, 0.49999]
-    - [19, 0.250014]
+    - [17, 0.1875]
+    - [18, 0.499992]
+    - [19, 0.250008]
 - label: hopBothLegs1hops
   file: hopBothLegs1hops.npz
-  sha256: 128b5c715476b5409dcc64c4b2323bb1d67bbc0347a7017080e55628a5f3c6c5
+  sha256: a521308c940477d7567368673190f8d3c0f585f5d0abd826843ef7c917bbfe3d
   type: hmm
   chains: 1
   states: 20
@@ -259,8 +290,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -285,19 +316,19 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 6217.770081585868
-    final_log_likelihood_per_frame: 9.406611318586789
+    final_log_likelihood: 6687.074675693034
+    final_log_likelihood_per_frame: 10.116603140231518
     durations: {mean_frames: 25.423076923076923, std_frames: 4.970474957363244, min_frames: 20.0, max_frames: 38.0,
       mean_s: 0.8474358974358974, std_s: 0.1656824985787748, min_s: 0.6666666666666666, max_s: 1.2666666666666666,
       n_takes: 26}
     end_states:
     - [16, 0.038462]
-    - [17, 0.42244]
+    - [17, 0.461538]
     - [18, 0.115385]
-    - [19, 0.423713]
+    - [19, 0.384615]
 - label: jogLeftCircle4StepsRstart
   file: jogLeftCircle4StepsRstart.npz
-  sha256: 48bcf150f70c03534c94513a5ae8c1aed61b7e12773716a146a21ed00ba76a97
+  sha256: faf6e48c8efb4596e7c5c2231bafd720be98f1255d7948857348ed8b1eb8fd6c
   type: hmm
   chains: 1
   states: 20
@@ -306,8 +337,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -325,8 +356,8 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 11504.87831016403
-    final_log_likelihood_per_frame: 18.407805296262445
+    final_log_likelihood: 12034.046883802066
+    final_log_likelihood_per_frame: 19.254475014083305
     durations: {mean_frames: 62.5, std_frames: 7.736278174936576, min_frames: 50.0, max_frames: 76.0,
       mean_s: 2.0833333333333335, std_s: 0.25787593916455254, min_s: 1.6666666666666667, max_s: 2.533333333333333,
       n_takes: 10}
@@ -334,7 +365,7 @@ models:
     - [19, 1.0]
 - label: kickLFront1Reps
   file: kickLFront1Reps.npz
-  sha256: 1bdd7b52bdbc1712961ad4cac70e2096018f4b2c18dee7d7536cf15abf9cf215
+  sha256: a5e169f1f5e8dc06bad8eae3cef6e12e415a9be7befc8c6a54bbece3ea2c3e19
   type: hmm
   chains: 1
   states: 20
@@ -343,8 +374,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -364,19 +395,18 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 8625.438266877325
-    final_log_likelihood_per_frame: 8.774606578715488
+    final_log_likelihood: 7986.131781990004
+    final_log_likelihood_per_frame: 8.12424392877925
     durations: {mean_frames: 54.611111111111114, std_frames: 12.702313388989376, min_frames: 33.0, max_frames: 90.0,
       mean_s: 1.8203703703703704, std_s: 0.42341044629964586, min_s: 1.1, max_s: 3.0, n_takes: 18}
     end_states:
-    - [15, 0.108296]
-    - [16, 0.166667]
-    - [17, 0.336144]
-    - [18, 0.111111]
-    - [19, 0.277782]
+    - [16, 0.166668]
+    - [17, 0.333335]
+    - [18, 0.111112]
+    - [19, 0.388885]
 - label: lieDownFloor
   file: lieDownFloor.npz
-  sha256: ebb9f1bff462fdf8caaceef8cd4453e548691a913903b651701e4a05d8a1f770
+  sha256: 9c342571f4a2873e9c929e6368ef4145be944cc0735445d1526726aaa0446e38
   type: hmm
   chains: 1
   states: 20
@@ -385,8 +415,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -405,19 +435,20 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 36474.28270743929
-    final_log_likelihood_per_frame: 14.772897005848234
+    final_log_likelihood: 39473.13467406918
+    final_log_likelihood_per_frame: 15.987498855435067
     durations: {mean_frames: 176.35714285714286, std_frames: 36.22668145137768, min_frames: 116.0, max_frames: 226.0,
       mean_s: 5.878571428571429, std_s: 1.207556048379256, min_s: 3.8666666666666667, max_s: 7.533333333333333,
       n_takes: 14}
     end_states:
     - [14, 0.071429]
+    - [16, 0.285714]
     - [17, 0.285714]
-    - [18, 0.357143]
+    - [18, 0.071429]
     - [19, 0.285714]
 - label: rotateArmsBothBackward1Reps
   file: rotateArmsBothBackward1Reps.npz
-  sha256: 9e8d85b593ed8403012ecb521dadd3c97e592a3e21a69d6edc90e13dd3c355be
+  sha256: b64920f053175789d0f8d686aafa7bb7182c19be6b1cb4d37c26c16dba0960ff
   type: hmm
   chains: 1
   states: 20
@@ -426,8 +457,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -446,8 +477,8 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 5728.053367930945
-    final_log_likelihood_per_frame: 21.697171848223274
+    final_log_likelihood: 6115.000908496593
+    final_log_likelihood_per_frame: 23.162882229153762
     durations: {mean_frames: 26.4, std_frames: 4.882622246293481, min_frames: 22.0, max_frames: 36.0,
       mean_s: 0.88, std_s: 0.16275407487644938, min_s: 0.7333333333333333, max_s: 1.2, n_takes: 10}
     end_states:
@@ -456,7 +487,7 @@ models:
     - [19, 0.4]
 - label: sneak2StepsLStart
   file: sneak2StepsLStart.npz
-  sha256: 4d9932defff546ec0d3a1111ad44d49a36cc7f8388fd9af67620b561be4b2b4a
+  sha256: 3cb28b336d9a85ca8b863b337ec3eabf11caaffd73c166a0c361e9734906ab49
   type: hmm
   chains: 1
   states: 20
@@ -465,8 +496,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -483,16 +514,17 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 14768.507464771676
-    final_log_likelihood_per_frame: 25.819068994356076
+    final_log_likelihood: 15934.462149997862
+    final_log_likelihood_per_frame: 27.857451311185073
     durations: {mean_frames: 63.55555555555556, std_frames: 7.7618885318102135, min_frames: 54.0, max_frames: 77.0,
       mean_s: 2.1185185185185187, std_s: 0.25872961772700714, min_s: 1.8, max_s: 2.566666666666667, n_takes: 9}
     end_states:
-    - [18, 0.555556]
-    - [19, 0.444444]
+    - [17, 0.333333]
+    - [18, 0.222222]
+    - [19, 0.444445]
 - label: squat1Reps
   file: squat1Reps.npz
-  sha256: 9a72380c88c04d07520b277ce0a4acda3390971f5fdfa5e3112eaa1416d342e8
+  sha256: dbff6d6f6497125aed3a03bcacb1f2b6482f8bfd603fe217bb5df2a0272d00a0
   type: hmm
   chains: 1
   states: 20
@@ -501,8 +533,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -526,17 +558,17 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 31895.090046496935
-    final_log_likelihood_per_frame: 20.564210216954827
+    final_log_likelihood: 32654.1886882059
+    final_log_likelihood_per_frame: 21.05363551786325
     durations: {mean_frames: 43.083333333333336, std_frames: 4.757304325397361, min_frames: 34.0, max_frames: 54.0,
       mean_s: 1.4361111111111111, std_s: 0.1585768108465787, min_s: 1.1333333333333333, max_s: 1.8, n_takes: 36}
     end_states:
-    - [17, 0.331924]
-    - [18, 0.333264]
-    - [19, 0.334812]
+    - [17, 0.333333]
+    - [18, 0.333333]
+    - [19, 0.333334]
 - label: throwBasketball
   file: throwBasketball.npz
-  sha256: 89ac8a9046371801ef9ea242e305fcaf053290122d14bbb24348bdb9d6508021
+  sha256: a1a8e2e421f0bc12652622c52c1f515b497c81d1d41b84782f00817db5598947
   type: hmm
   chains: 1
   states: 20
@@ -545,8 +577,8 @@ models:
   licence: CC-BY-SA-3.0
   joint_names: [head_pan, head_tilt, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, l_hip_yaw,
     l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee,
-    r_ank_pitch, r_ank_roll]
-  features: {velocity_span: 4, velocity_weight: 0.2}
+    r_ank_pitch, r_ank_roll, body_tilt_x, body_tilt_y]
+  features: {velocity_span: 4, velocity_weight: 0.2, tilt_weight: 4.0}
   emission: {family: student_t, dof: 10.0}
   provenance:
     data: HDM05
@@ -563,13 +595,14 @@ models:
     min_covar: 0.03
     speeds: [0.8, 1.25]
     init: segments
-    final_log_likelihood: 13608.629952965777
-    final_log_likelihood_per_frame: 16.616153788725004
+    final_log_likelihood: 13869.24410582409
+    final_log_likelihood_per_frame: 16.9343639875752
     durations: {mean_frames: 91.0, std_frames: 18.55322673343433, min_frames: 71.0, max_frames: 121.0,
       mean_s: 3.033333333333333, std_s: 0.6184408911144776, min_s: 2.3666666666666667, max_s: 4.033333333333333,
       n_takes: 9}
     end_states:
+    - [14, 0.111111]
     - [15, 0.111111]
-    - [16, 0.111111]
-    - [18, 0.333328]
-    - [19, 0.44445]
+    - [17, 0.333333]
+    - [18, 0.222222]
+    - [19, 0.222222]
