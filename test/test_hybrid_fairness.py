@@ -87,7 +87,7 @@ def test_classify_tool_reports_twins_equal_in_a_saved_mixed_library(twins, tmp_p
 
     class Take:
         joint_names, positions = NAMES, X
-    monkeypatch.setattr(classify, 'motions_of', lambda path, rate: [(None, Take)])
+    monkeypatch.setattr(classify, 'motions_of', lambda path, rate, tilt=False: [(None, Take)])
     assert classify.main(['--models', str(tmp_path / 'lib'), 'take.amc']) == 0
     out = json.loads(capsys.readouterr().out)
     ll = out['log_likelihoods']

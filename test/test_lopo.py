@@ -63,7 +63,8 @@ def test_velocity_settings_parse_name_and_keep_old_cache_keys():
     assert plain.record() == {k: x for k, x in asdict(plain).items()
                               if 'velocity' not in k and k not in ('emission_dof', 'states_per_s',
                                                                    'recentre', 'init',
-                                                                   'floor_relative', 'speeds')}
+                                                                   'floor_relative', 'speeds',
+                                                                   'tilt')}
     takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
     assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
     with pytest.raises(ValueError):

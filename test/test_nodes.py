@@ -345,34 +345,34 @@ def test_a_stream_restarting_from_earlier_stamps_is_recognised_again(recognizer)
 
 @pytest.fixture(scope='module')
 def tilt_library(tmp_path_factory):
-    """Save the default library observing a tilt channel pair too: kick lying, others up."""
+    """Save the default models observing a tilt pair upright, and a squat twin lying down."""
     from fhmm_ros.core.tilt import TILT_CHANNELS
     from fhmm_ros.library import MotionModel, save_library
-    models = []
-    for m in LIB:
+
+    def with_tilt(m, label, tilt):
         hmm = m.model
         N = hmm.means_.shape[0]
-        tilt = np.tile([0.8, 0.8] if m.label == 'kickLFront1Reps' else [0.0, 0.0], (N, 1))
-        pos, vel = hmm.means_[:, :20], hmm.means_[:, 20:]
-        cpos, cvel = hmm.covars_[:, :20], hmm.covars_[:, 20:]
-        small = np.full((N, 2), 1e-6)      # a tilt off by 0.8 costs 60 nats per channel
+        small = np.full((N, 2), 1e-4)
         tilted = type(hmm)(n_states=N, topology=hmm.topology)
         tilted.startprob_, tilted.transmat_ = hmm.startprob_, hmm.transmat_
-        tilted.means_ = np.hstack([pos, tilt, vel, np.zeros((N, 2))])
-        tilted.covars_ = np.hstack([cpos, small, cvel, small])
-        models.append(MotionModel(m.label, tilted, LIB.joint_names + TILT_CHANNELS, RATE,
-                                  provenance=m.provenance, features=m.features,
-                                  emission=m.emission))
+        tilted.means_ = np.hstack([hmm.means_[:, :20], np.tile(tilt, (N, 1)), hmm.means_[:, 20:],
+                                   np.zeros((N, 2))])
+        tilted.covars_ = np.hstack([hmm.covars_[:, :20], small, hmm.covars_[:, 20:], small])
+        return MotionModel(label, tilted, LIB.joint_names + TILT_CHANNELS, RATE,
+                           provenance=m.provenance, features=m.features, emission=m.emission)
+    models = [with_tilt(m, m.label, [0.0, 0.0]) for m in LIB]
+    models.append(with_tilt(LIB['squat1Reps'], 'squatLying', [0.8, 0.0]))
     return str(save_library(tmp_path_factory.mktemp('tilt_lib'), models).path)
 
 
 @pytest.mark.parametrize('tilt', ['auto', 'on', 'off'])
 def test_body_tilt_channels_are_used_when_the_stream_has_them(ros, tilt_library, tilt):
+    """The twins' joints are the same: only the tilt tells squatLying from squat1Reps."""
     from fhmm_ros.core.tilt import TILT_CHANNELS
     from fhmm_ros.nodes.recognizer import Recognizer
     names = list(LIB.joint_names) + list(TILT_CHANNELS)
     X = motion('squat1Reps')
-    lying = np.hstack([X, np.tile([0.8, 0.8], (len(X), 1))])     # squat joints, kick's tilt
+    lying = np.hstack([X, np.tile([0.8, 0.0], (len(X), 1))])
     streams = {}
     for with_tilt in (True, False):
         node = Recognizer(parameter_overrides=[
@@ -391,11 +391,11 @@ def test_body_tilt_channels_are_used_when_the_stream_has_them(ros, tilt_library,
             assert probe.wait_for(lambda: len(probe.labels) >= len(X) - node.engine.min_frames)
             used = with_tilt and tilt != 'off'
             assert node.library.observes_tilt == used
-            streams[with_tilt] = np.mean(np.array(probe.labels[-30:]) == 'kickLFront1Reps')
+            streams[with_tilt] = np.mean(np.array(probe.labels[-30:]) == 'squatLying')
         finally:
             probe.close()
             node.destroy_node()
     if tilt != 'on':
-        assert streams[False] == 0.0                 # the joints alone: a squat, not a kick
+        assert streams[False] == 0.0      # twins tie on the joints: the first, squat1Reps
     if tilt != 'off':
-        assert streams[True] == 1.0                  # the kick's tilt decides
+        assert streams[True] == 1.0       # the lying tilt decides
