@@ -13,7 +13,9 @@ window's scores), whose argmax is the label. Service
 ~/reset (std_srvs/Trigger) ends the current segment (segment mode), clears the window or
 restarts the continuous filter between the last sample received before it and the next one.
 In continuous mode the velocity field is P(label | stream so far) and the label its argmax;
-position/effort are per-frame scores over the last window_s. See docs/ros.md.
+position/effort are per-frame scores over the last window_s. A library that observes the
+body tilt (channels body_tilt_x/y, fhmm_ros.core.tilt) uses them when joint_states carries them
+and scores the joints alone otherwise (parameter body_tilt). See docs/ros.md.
 """
 import collections
 import math
