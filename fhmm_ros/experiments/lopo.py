@@ -39,7 +39,6 @@ from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.tilt import is_tilt, WITHOUT_TILT
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
-from fhmm_ros.mocap.motion import Motion
 from fhmm_ros.training.tempo import check_speeds as tempo_speeds
 import numpy as np
 from scipy.optimize import minimize
@@ -298,12 +297,11 @@ def with_channels(takes, settings):
         return takes
     if not tilted:
         return takes
-    keep = [i for i, n in enumerate(names) if not is_tilt(n)]
+    from fhmm_ros.training.data import joints_only
     out = []
-    for label, name, who, X, m in takes:
-        X = np.ascontiguousarray(np.asarray(X)[:, keep])
-        out.append((label, name, who, X, Motion(tuple(m.joint_names[i] for i in keep), X,
-                                                m.rate, m.label, m.source)))
+    for label, name, who, _, m in takes:
+        m = joints_only(m)
+        out.append((label, name, who, np.asarray(m.positions), m))
     return out
 
 
@@ -1015,11 +1013,7 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
         extra['window_map'] = calib['window_map'].record()
     if calib['window_map_figures'] is not None:
         extra['window_map_figures'] = calib['window_map_figures']
-    return {**extra, 'offsets': dict(zip(labels, map(float, calib['offsets']))),
-            'threshold': {k: float(v) for k, v in calib['threshold'].items()},
-            'lag_s': calib['lag_s'],
-            'continuous': calib['continuous'],
-            'segment_switching': calib['segment_switching'],
+    return {**extra, **calibration_values(calib, labels),
             'normaliser': normaliser, 'window_s': window_spec(window_s)[0],
             'window_scales': list(window_spec(window_s)[1]),
             'unknown_quantile': UNKNOWN_QUANTILE,
@@ -1031,7 +1025,7 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
 
 def joints_alone(fold):
     """Return a heldout() fold scored on the joints alone: its library's marginal, no tilt."""
-    lib = fold['lib'].marginal(fold['lib'].joints)
+    lib = fold['lib'].without_tilt()
     takes = with_channels(fold['takes'], Settings())
     return {**fold, 'lib': lib, 'takes': takes, 'scores': take_scores(lib, takes)}
 
@@ -1046,7 +1040,11 @@ def calibration_without_tilt(folds, normaliser, window_s=2.0, seed=0, jobs=1):
     in the 'recognition' record under WITHOUT_TILT; Library.marginal applies it.
     """
     calib = calibrate([joints_alone(f) for f in folds], normaliser, window_s, seed, jobs)
-    labels = folds[0]['lib'].labels
+    return calibration_values(calib, folds[0]['lib'].labels)
+
+
+def calibration_values(calib, labels):
+    """Return the recognition record's calibrated values of a calibrate() result."""
     return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
             'lag_s': calib['lag_s'], 'continuous': calib['continuous'],

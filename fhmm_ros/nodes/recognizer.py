@@ -109,8 +109,7 @@ class Recognizer(Node):
         self.full_library = load_library(p.get('models_dir') or None)
         tilt = p.get('body_tilt') if self.full_library.observes_tilt else 'on'
         self._tilt_pending = tilt == 'auto'       # decided by the first accepted message
-        self.library = (self.full_library if tilt == 'on' else
-                        self.full_library.marginal(self.full_library.joints))
+        self.library = self.full_library if tilt == 'on' else self.full_library.without_tilt()
         record = self.library.records.get(RECORD) or {}
         self.window_s = p.get('window_s') or float(record.get('window_s', DEFAULT_WINDOW_S))
         self.engine = self._make_engine()

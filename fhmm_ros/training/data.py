@@ -93,12 +93,18 @@ def with_tilt(data, wanted):
                 raise TrainingError(f'{label}: take {name} has no body tilt channels '
                                     f'{list(TILT_CHANNELS)} (.amc takes have them; a bag only '
                                     'if it recorded them)')
-            if not wanted and any(is_tilt(n) for n in m.joint_names):
-                keep = [i for i, n in enumerate(m.joint_names) if not is_tilt(n)]
-                m = Motion(tuple(m.joint_names[i] for i in keep),
-                           np.asarray(m.positions)[:, keep], m.rate, m.label, m.source)
-            out[label].append((name, m))
+            out[label].append((name, m if wanted else joints_only(m)))
     return out
+
+
+def joints_only(motion):
+    """Return a Motion without its body tilt channels (itself if it has none)."""
+    keep = [i for i, n in enumerate(motion.joint_names) if not is_tilt(n)]
+    if len(keep) == len(motion.joint_names):
+        return motion
+    return Motion(tuple(motion.joint_names[i] for i in keep),
+                  np.asarray(motion.positions)[:, keep], motion.rate, motion.label,
+                  motion.source)
 
 
 def load_source(source=None, bags=(), label=None, rate=30.0, labels=None, tilt=False):
