@@ -268,18 +268,19 @@ def test_mocap2bag_gap_option(tmp_path, capsys):
         mocap2bag.main([str(tmp_path / 'bend'), '--out', str(tmp_path / 'c'), '--gap', '-1'])
 
 
-def test_mocap2bag_tilt_writes_the_channels_and_load_bag_reads_them(tmp_path, capsys):
+def test_mocap2bag_writes_the_tilt_by_default_and_load_bag_reads_it(tmp_path, capsys):
     (tmp_path / 'asf').mkdir()
     shutil.copy(FIXTURES / 'tiny.asf', tmp_path / 'asf' / 'tiny.asf')
     (tmp_path / 'bend').mkdir()
     shutil.copy(FIXTURES / 'tiny_still.amc', tmp_path / 'bend' / 'tiny_a.amc')
-    assert mocap2bag.main([str(tmp_path / 'bend'), '--out', str(tmp_path / 'b'), '--tilt',
-                           '--rate', '120']) == 0
+    assert mocap2bag.main([str(tmp_path / 'bend'), '--out', str(tmp_path / 'b'),
+                           '--rate', '120']) == 0     # the tilt is written by default
     (plain,) = load_bag(tmp_path / 'b', rate=120.0)
     (tilted,) = load_bag(tmp_path / 'b', rate=120.0, tilt=True)
     assert tilted.joint_names == plain.joint_names + ('body_tilt_x', 'body_tilt_y')
     np.testing.assert_allclose(tilted.positions[:, -2:], 0.0, atol=1e-12)   # upright
     np.testing.assert_array_equal(tilted.positions[:, :-2], plain.positions)
-    assert mocap2bag.main([str(tmp_path / 'bend'), '--out', str(tmp_path / 'c')]) == 0
+    assert mocap2bag.main([str(tmp_path / 'bend'), '--out', str(tmp_path / 'c'),
+                           '--no-tilt']) == 0
     with pytest.raises(BagError, match='body_tilt_x'):
         load_bag(tmp_path / 'c', rate=120.0, tilt=True)

@@ -202,7 +202,7 @@ def load_bag(path, topic=JOINT_TOPIC, rate=30.0, label=None, joint_names=None, t
     Joints are matched by name (any order, extra joints ignored, a missing one is an error).
     Frames are timed by header stamps, or by bag timestamps when any stamp is zero, and
     resampled onto a regular grid from each segment's first frame. joint_names: default the
-    robot's; tilt: the body tilt channels (core.tilt, e.g. from mocap2bag --tilt) follow them
+    robot's; tilt: the body tilt channels (core.tilt, e.g. from mocap2bag) follow them
     (a bag without them is then an error naming them).
     """
     joint_names = tuple(joint_names) if joint_names is not None else load_robot().joint_names

@@ -2,17 +2,18 @@
 Convert Acclaim takes to one rosbag2 of the humanoid's JointStates, with the labels as truth.
 
     python -m fhmm_ros.tools.mocap2bag ../shared/data/hdm05 --out hdm05_bag [--rate 30]
-        [--storage sqlite3|mcap] [--map MAP.yaml] [--gap S] [--tilt]
+        [--storage sqlite3|mcap] [--map MAP.yaml] [--gap S] [--no-tilt]
 
 Each input is an .amc take, a class folder of takes or a dataset root (one folder per class).
 The takes are written in the order given (dataset roots: classes, then takes, by name) at
 --rate Hz, back to back, or with --gap S seconds of silence between one take's last frame and
 the next take's first (a recognizer in segment mode then closes a segment per take):
   /joint_states         sensor_msgs/msg/JointState per frame (names, positions, velocities by
-                        finite difference; header stamp = bag time, from 1 s). With --tilt,
-                        two more channels body_tilt_x, body_tilt_y after the joints: the
-                        world's up direction seen from the pelvis (fhmm_ros.core.tilt), for
-                        libraries that observe it.
+                        finite difference; header stamp = bag time, from 1 s), and after
+                        the joints two more channels body_tilt_x, body_tilt_y: the world's
+                        up direction seen from the pelvis (fhmm_ros.core.tilt), which the
+                        default library observes; --no-tilt writes the joints alone (a
+                        robot's joint_states without an IMU).
   /ground_truth/label   std_msgs/msg/String at each take's first frame: the take's label.
 The bag's metadata.yaml also records every take (custom_data 'fhmm_ros/takes': JSON list of
 label, source, start_ns, end_ns, frames, rate), so a test knows the truth for every frame.
@@ -104,9 +105,10 @@ def parser():
                    help='rosbag2 storage plugin (default sqlite3)')
     p.add_argument('--map', metavar='YAML', default=None,
                    help='retargeting map (default: fhmm_ros/data/hdm05_to_op3.yaml)')
-    p.add_argument('--tilt', action='store_true',
-                   help='also write the body tilt channels body_tilt_x, body_tilt_y (from each '
-                   "take's root orientation) in every JointState, after the joints")
+    p.add_argument('--tilt', action=argparse.BooleanOptionalAction, default=True,
+                   help='write the body tilt channels body_tilt_x, body_tilt_y (from each '
+                   "take's root orientation) in every JointState, after the joints (default); "
+                   '--no-tilt: the joints alone')
     p.add_argument('--gap', type=float, default=0.0, metavar='S',
                    help='seconds of silence between takes (default 0: back to back); more '
                    "than the recognizer's gap_s ends its segment at each take")
