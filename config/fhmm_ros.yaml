@@ -14,6 +14,9 @@
     label_map: true           # window mode: label by the library's label map, if it has one
     body_tilt: auto           # library observing the body tilt: auto (use body_tilt_x/y of
                               # joint_states if the first message has them) | on | off
+                              # | imu (from sensor_msgs/Imu on imu, matched by stamp)
+    imu_max_age_s: 0.1        # body_tilt imu: an Imu sample this near a joint_states stamp
+    imu_mount_rpy: [0.0, 0.0, 0.0]   # body_tilt imu: the IMU frame in the base frame (rad)
     n_filters: 4              # staggered filters: window spans 0.75 .. 1 x window_s
     publish_rate_hz: 10.0     # results per second of stream time (window, continuous); 0 = all
     threshold: -1.0e+9        # -1e9 = the library's calibrated threshold per mode -> "unknown"
@@ -27,6 +30,9 @@
     diagnostics_period_s: 1.0
     qos:
       reliability: best_effort   # matches reliable and best-effort joint_states publishers
+      depth: 100
+    imu_qos:                  # the imu subscription (body_tilt imu)
+      reliability: best_effort
       depth: 100
 /**/generator:
   ros__parameters:

@@ -144,3 +144,19 @@ def test_generator_performs_the_command_and_label_examples(nodes, example):
     assert spin_until(executor, lambda: received)
     assert generator.stats.rejected == 0
     probe.destroy_subscription(sub)
+
+
+def test_a_recognizer_with_body_tilt_imu_takes_the_imu_example(nodes):
+    from fhmm_ros.nodes.recognizer import Recognizer
+    executor = nodes[3]
+    node = Recognizer(cli_args=['--ros-args', '-r', '__node:=imu_recognizer'],
+                      parameter_overrides=[Parameter('body_tilt', value='imu')])
+    executor.add_node(node)
+    try:
+        publish(nodes, EXAMPLES / 'imu.yaml')
+        assert spin_until(executor, lambda: node.imu_stats.received == 1)
+        assert node.imu_stats.accepted == 1
+        np.testing.assert_allclose(node.imu.samples[-1][1], [0.5, 0.0], atol=1e-6)
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()

@@ -399,3 +399,56 @@ def test_body_tilt_channels_are_used_when_the_stream_has_them(ros, tilt_library,
         assert streams[False] == 0.0      # twins tie on the joints: the first, squat1Reps
     if tilt != 'off':
         assert streams[True] == 1.0       # the lying tilt decides
+
+
+def imu_message(stamp_s, pitch, covariance0=0.0):
+    """Return a sensor_msgs/Imu whose orientation is a pitch (rad) about y, orientation only."""
+    from sensor_msgs.msg import Imu
+    msg = Imu()
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(round(stamp_s * 1e9)),
+                                                            1_000_000_000)
+    msg.orientation.y, msg.orientation.w = math.sin(pitch / 2), math.cos(pitch / 2)
+    msg.orientation_covariance[0] = covariance0
+    msg.angular_velocity_covariance[0] = msg.linear_acceleration_covariance[0] = -1.0
+    return msg
+
+
+@pytest.mark.parametrize('lying', [True, False])
+def test_body_tilt_imu_takes_the_tilt_from_imu_messages_by_stamp(ros, tilt_library, lying):
+    """joint_states without tilt channels; the Imu's pitch alone tells the twins apart."""
+    from fhmm_ros.nodes.recognizer import Recognizer
+    from sensor_msgs.msg import Imu
+    node = Recognizer(parameter_overrides=[
+        Parameter('models_dir', value=tilt_library), Parameter('body_tilt', value='imu'),
+        Parameter('imu_max_age_s', value=0.02),
+        Parameter('publish_rate_hz', value=0.0), Parameter('threshold', value=-1e6)])
+    probe = Probe(node)
+    imu = probe.node.create_publisher(Imu, 'imu', QoSProfile(depth=1000))
+    pitch = -math.asin(0.8) if lying else 0.0      # up seen from the base: (0.8, 0) or (0, 0)
+    X = motion('squat1Reps')
+    try:
+        assert node.library.observes_tilt
+        probe.wait_for(lambda: imu.get_subscription_count() > 0)
+        imu.publish(imu_message(0.5, pitch, covariance0=-1.0))   # no orientation: refused
+        for k in range(len(X) + 1):              # at the model rate, half a frame early
+            imu.publish(imu_message(1.0 + (k - 0.5) / RATE, pitch))
+            probe.executor.spin_once(timeout_sec=0.002)
+        assert probe.wait_for(lambda: node.imu_stats.received == len(X) + 2)
+        assert node.imu_stats.reasons['imu_no_orientation'] == 1
+        probe.stream(X)
+        assert probe.wait_for(lambda: node.stats.received == len(X))
+        assert node.stats.rejected == 0
+        assert probe.wait_for(lambda: len(probe.labels) >= len(X) - node.engine.min_frames)
+        expected = 'squatLying' if lying else 'squat1Reps'
+        assert set(probe.labels[-30:]) == {expected}
+        # joint samples far from every Imu sample are refused, counted, and none is scored
+        probe.stream(X[:10], start_s=100.0)
+        assert probe.wait_for(lambda: node.stats.received == len(X) + 10)
+        assert node.stats.reasons['no_imu'] == 10
+        assert probe.wait_for(lambda: probe.diagnostics and any(
+            kv.key == 'rejected.no_imu' and kv.value == '10'
+            for kv in probe.diagnostics[-1].status[0].values))
+        assert probe.diagnostic('imu_rejected.imu_no_orientation') == '1'
+    finally:
+        probe.close()
+        node.destroy_node()

@@ -44,17 +44,23 @@ def tilt_of_rotation(rotation):
     return tilt_of_up(rotation[..., 2, :])         # R^T e_z: the last row of R
 
 
-def tilt_of_quaternion(x, y, z, w):
+def up_of_quaternion(x, y, z, w):
     """
-    Return the tilt channels (2,) of a body orientation quaternion (sensor_msgs/Imu order).
+    Return the world's up direction (3,) in the frame of an orientation quaternion (x, y, z, w).
 
-    The quaternion is normalised first; a zero or non-finite one raises ValueError (an Imu
-    message with no orientation has covariance[0] == -1 and must not get here).
+    The quaternion (sensor_msgs/Imu order: the frame in a gravity-aligned world frame) is
+    normalised first; a zero or non-finite one raises ValueError (an Imu message with no
+    orientation has covariance[0] == -1 and must not get here).
     """
     q = np.array([x, y, z, w], dtype=float)
     norm = np.linalg.norm(q)
     if not np.isfinite(norm) or norm < 1e-9:
         raise ValueError(f'orientation quaternion {q.tolist()} is zero or not finite')
     x, y, z, w = q / norm
-    # the last row of the rotation matrix of (x, y, z, w): R[2, 0] and R[2, 1]
-    return np.array([2.0 * (x * z - w * y), 2.0 * (y * z + w * x)])
+    # the last row of the rotation matrix of (x, y, z, w)
+    return np.array([2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)])
+
+
+def tilt_of_quaternion(x, y, z, w):
+    """Return the tilt channels (2,) of a body orientation quaternion (sensor_msgs/Imu order)."""
+    return tilt_of_up(up_of_quaternion(x, y, z, w))

@@ -214,14 +214,20 @@ class Library:
                 return m
         raise KeyError(f'no model labelled {label!r}; known: {", ".join(self.labels)}')
 
-    def columns(self, joint_names):
-        """Return indices picking the library's joints, in its order, out of joint_names."""
+    def columns(self, joint_names, channels=None):
+        """
+        Return indices picking the library's joints, in its order, out of joint_names.
+
+        channels: the names to pick instead (default joint_names of the library, e.g. its
+        joints alone when the tilt comes from elsewhere); a missing one is a KeyError.
+        """
+        wanted = self.joint_names if channels is None else tuple(channels)
         where = {n: i for i, n in enumerate(joint_names)}
-        missing = [n for n in self.joint_names if n not in where]
+        missing = [n for n in wanted if n not in where]
         if missing:
-            raise KeyError(f'missing joints {missing} (the library needs {len(self.joint_names)}'
-                           f': {", ".join(self.joint_names)})')
-        return np.array([where[n] for n in self.joint_names], dtype=int)
+            raise KeyError(f'missing joints {missing} (the library needs {len(wanted)}'
+                           f': {", ".join(wanted)})')
+        return np.array([where[n] for n in wanted], dtype=int)
 
     def log_likelihoods(self, X):
         """Return {label: log P(X | model) / frames} for X (T, D) in the library's joint order."""

@@ -15,7 +15,8 @@ restarts the continuous filter between the last sample received before it and th
 In continuous mode the velocity field is P(label | stream so far) and the label its argmax;
 position/effort are per-frame scores over the last window_s. A library that observes the
 body tilt (channels body_tilt_x/y, fhmm_ros.core.tilt) uses them when joint_states carries them
-and scores the joints alone otherwise (parameter body_tilt). See docs/ros.md.
+and scores the joints alone otherwise (parameter body_tilt); body_tilt:=imu takes the tilt from
+sensor_msgs/Imu on `imu` instead (a robot's IMU; fhmm_ros.core.imu_tilt). See docs/ros.md.
 """
 import collections
 import math
@@ -24,21 +25,22 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from fhmm_ros.core.engine import (BOUNDARIES, calibration, MODES, RECORD, Rejected,
                                   StreamRecognizer)
+from fhmm_ros.core.imu_tilt import IMU_REASONS, ImuTilt, NO_IMU
 from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.library import load_library
 from fhmm_ros.nodes import common
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 # Every reason a JointState can be refused for; each is counted on /diagnostics.
 REASONS = ('length_mismatch', 'duplicate_names', 'missing_joints', 'non_finite',
-           'out_of_range', 'stamp_not_increasing', 'internal_error')
+           'out_of_range', 'stamp_not_increasing', NO_IMU, 'internal_error')
 LIVE_MODES = ('window', 'continuous')   # modes publishing at publish_rate_hz
-TILT_MODES = ('auto', 'on', 'off')     # body_tilt: how a library observing the tilt scores
+TILT_MODES = ('auto', 'on', 'off', 'imu')   # body_tilt: where a tilt library's tilt comes from
 FROM_LIBRARY = -1e9     # threshold default: the library's calibrated one (or never unknown)
 DEFAULT_WINDOW_S = 2.0  # window_s when neither the parameter nor the library gives one
 
@@ -102,14 +104,33 @@ class Recognizer(Node):
                   f'{", ".join(TILT_CHANNELS)} of joint_states): auto = use them if the first '
                   'accepted message has them, else score the joints alone (the models with '
                   'the tilt integrated out, calibrated on joints alone); on = require them; '
-                  'off = joints alone. No effect on a library without tilt',
+                  'off = joints alone; imu = from the orientation of sensor_msgs/Imu on '
+                  'imu (the IMU in a gravity-aligned frame; joint_states tilt channels are '
+                  'then ignored). No effect on a library without tilt',
                   read_only=True, choices=TILT_MODES)
+        p.declare('imu_max_age_s', 0.1, 'body_tilt:=imu: a joint_states message takes the tilt '
+                  'at its stamp from the Imu messages within this many seconds of it '
+                  '(interpolated between two); without one it is refused as no_imu',
+                  read_only=True, low=0.001, high=10.0)
+        p.declare('imu_mount_rpy', [0.0, 0.0, 0.0], 'body_tilt:=imu: roll, pitch, yaw (rad) '
+                  'of the IMU frame in the base frame (URDF order; REP 103 base axes: x '
+                  'forward, y left, z up)', read_only=True)
         common.declare_qos(p, 'qos', 'joint_states subscription', 'best_effort', 100)
+        common.declare_qos(p, 'imu_qos', 'imu subscription (body_tilt:=imu)', 'best_effort',
+                           100)
         self.params = p
         self.full_library = load_library(p.get('models_dir') or None)
         tilt = p.get('body_tilt') if self.full_library.observes_tilt else 'on'
         self._tilt_pending = tilt == 'auto'       # decided by the first accepted message
-        self.library = self.full_library if tilt == 'on' else self.full_library.without_tilt()
+        self.library = (self.full_library if tilt in ('on', 'imu')
+                        else self.full_library.without_tilt())
+        self.imu = None                           # body_tilt:=imu: the tilt by stamp
+        if tilt == 'imu':
+            self.imu = ImuTilt(p.get('imu_max_age_s'), self._mount(p.get('imu_mount_rpy')))
+            names = self.library.joint_names
+            self._joint_slots = [i for i, n in enumerate(names) if n not in TILT_CHANNELS]
+            self._tilt_slots = [names.index(n) for n in TILT_CHANNELS]
+            self.imu_stats = common.Counters(IMU_REASONS + ('internal_error',))
         record = self.library.records.get(RECORD) or {}
         self.window_s = p.get('window_s') or float(record.get('window_s', DEFAULT_WINDOW_S))
         self.engine = self._make_engine()
@@ -129,6 +150,13 @@ class Recognizer(Node):
 
         self.sub = self.create_subscription(JointState, 'joint_states', self._on_joint_state,
                                             common.qos_profile(p, 'qos'), **common.OVERRIDABLE)
+        if self.imu is not None:
+            self.sub_imu = self.create_subscription(Imu, 'imu', self._on_imu,
+                                                    common.qos_profile(p, 'imu_qos'),
+                                                    **common.OVERRIDABLE)
+        elif p.get('body_tilt') == 'imu':
+            self.get_logger().warning('body_tilt imu: the library does not observe the body '
+                                      'tilt; no imu subscription')
         self.pub_label = self.create_publisher(String, '~/label', common.RELIABLE_10,
                                                **common.OVERRIDABLE)
         self.pub_scores = self.create_publisher(JointState, '~/log_likelihoods',
@@ -149,6 +177,7 @@ class Recognizer(Node):
                else '')
             + (', label map' if self.engine.label_map is not None else '')
             + (f', body tilt {p.get("body_tilt")}' if self.full_library.observes_tilt else '')
+            + (f' (imu within {self.imu.max_age_s:g} s)' if self.imu is not None else '')
             + f', threshold {self.engine.threshold:.4g}'
             + (f', boundaries {self.engine.boundaries}' if p.get('mode') == 'segment' else '')
             + (f' {self.engine.continuous}' if self.engine.boundaries == 'switching' else '')
@@ -187,6 +216,13 @@ class Recognizer(Node):
         return calibration(self.library)[1].get(self.params.get('mode'), -math.inf)
 
     @staticmethod
+    def _mount(rpy):
+        rpy = [float(x) for x in rpy]
+        if len(rpy) != 3:
+            raise ValueError(f'imu_mount_rpy must be [roll, pitch, yaw] in rad, got {rpy}')
+        return rpy
+
+    @staticmethod
     def _period(rate):
         return 0.0 if rate <= 0 else 1.0 / rate
 
@@ -207,7 +243,7 @@ class Recognizer(Node):
         return SetParametersResult(successful=True)
 
     # -- input -------------------------------------------------------------------------------
-    def _positions(self, msg):
+    def _positions(self, msg, stamp):
         """Return the message's positions in library joint order, or raise Rejected."""
         names = tuple(msg.name)
         if len(msg.position) != len(names):
@@ -220,7 +256,8 @@ class Recognizer(Node):
             if self._tilt_pending:
                 self._decide_tilt(names)
             try:
-                columns = self.library.columns(names)
+                columns = self.library.columns(
+                    names, None if self.imu is None else self.library.joints)
             except KeyError as exc:
                 raise Rejected('missing_joints', exc.args[0]) from None
             if len(self._columns) > 64:          # bounded cache against name churn
@@ -231,18 +268,21 @@ class Recognizer(Node):
             raise Rejected('non_finite', 'NaN or inf joint position')
         if np.any(np.abs(y) > self.max_abs):
             raise Rejected('out_of_range', f'a joint position exceeds +-{self.max_abs} rad')
-        return y
+        if self.imu is None:
+            return y
+        full = np.empty(len(self.library.joint_names))
+        full[self._joint_slots] = y
+        full[self._tilt_slots] = self.imu.at(stamp)
+        return full
 
     def _on_joint_state(self, msg):
         start = time.perf_counter()
         self.stats.received += 1
         self._last_rx = time.monotonic()
         try:
-            y = self._positions(msg)
-            stamp_msg = msg.header.stamp
-            if stamp_msg.sec == 0 and stamp_msg.nanosec == 0:   # unstamped: time of receipt
-                stamp_msg = self.get_clock().now().to_msg()
+            stamp_msg = self._stamp_of(msg)
             stamp = stamp_msg.sec + stamp_msg.nanosec * 1e-9
+            y = self._positions(msg, stamp)
             closed = self.engine.push(stamp, y)
             self.stats.accepted += 1
             self._stamp_lag.append(self.get_clock().now().nanoseconds * 1e-9 - stamp)
@@ -260,6 +300,29 @@ class Recognizer(Node):
             self.get_logger().error(f'joint_states callback failed: {type(exc).__name__}: '
                                     f'{exc}', throttle_duration_sec=5.0)
         self._latency.append(time.perf_counter() - start)
+
+    def _stamp_of(self, msg):
+        stamp = msg.header.stamp
+        if stamp.sec == 0 and stamp.nanosec == 0:           # unstamped: time of receipt
+            return self.get_clock().now().to_msg()
+        return stamp
+
+    def _on_imu(self, msg):
+        self.imu_stats.received += 1
+        try:
+            stamp = self._stamp_of(msg)
+            q = msg.orientation
+            self.imu.push(stamp.sec + stamp.nanosec * 1e-9, (q.x, q.y, q.z, q.w),
+                          msg.orientation_covariance[0])
+            self.imu_stats.accepted += 1
+        except Rejected as exc:
+            self.imu_stats.reject(exc.reason)
+            self.get_logger().warning(f'imu refused ({exc.reason}): {exc}',
+                                      throttle_duration_sec=5.0)
+        except Exception as exc:   # never let a callback raise: count it and go on
+            self.imu_stats.reject('internal_error')
+            self.get_logger().error(f'imu callback failed: {type(exc).__name__}: {exc}',
+                                    throttle_duration_sec=5.0)
 
     def _publish_window(self, stamp):
         if stamp < self._last_publish:          # the stream restarted from earlier stamps
@@ -370,9 +433,12 @@ class Recognizer(Node):
             status = DiagnosticStatus(name=f'{self.get_fully_qualified_name()}: recognition',
                                       hardware_id='fhmm_ros')
             new_rejects = self.stats.period_rejects()
-            if new_rejects:
+            imu_rejects = 0 if self.imu is None else self.imu_stats.period_rejects()
+            if new_rejects or imu_rejects:
                 status.level = DiagnosticStatus.WARN
-                status.message = f'{new_rejects} joint_states refused in the last period'
+                status.message = '; '.join(
+                    f'{n} {what} refused in the last period' for n, what in
+                    ((new_rejects, 'joint_states'), (imu_rejects, 'imu')) if n)
             elif not self.stats.received:
                 status.level = DiagnosticStatus.OK
                 status.message = 'waiting for joint_states'
@@ -389,6 +455,13 @@ class Recognizer(Node):
                       'results_published': self.stats.published,
                       'segments_published': self.stats.segments}
             values.update({f'rejected.{r}': n for r, n in self.stats.reasons.items()})
+            if self.imu is not None:
+                values.update({'imu_received': self.imu_stats.received,
+                               'imu_accepted': self.imu_stats.accepted,
+                               'imu_rejected': self.imu_stats.rejected,
+                               'imu_restarts': self.imu.restarts})
+                values.update({f'imu_rejected.{r}': n
+                               for r, n in self.imu_stats.reasons.items()})
             values.update(common.summary('latency_ms', latency))
             values.update(common.summary('stamp_age_ms', lag))
             common.publish_status(self, self.pub_diag, status, values)
