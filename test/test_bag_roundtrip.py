@@ -5,8 +5,8 @@ import subprocess
 import sys
 
 from fhmm_ros.mocap import BagError, load_bag, load_dataset, load_robot, Motion, read_takes
-from fhmm_ros.mocap.bag import (joint_state_bytes, JOINT_TOPIC, JOINT_TYPE, LABEL_TOPIC,
-                                typestore, write_bag)
+from fhmm_ros.mocap.bag import (IF_PRESENT, joint_state_bytes, JOINT_TOPIC, JOINT_TYPE,
+                                LABEL_TOPIC, typestore, write_bag)
 from fhmm_ros.tools import mocap2bag
 import numpy as np
 import pytest
@@ -284,3 +284,10 @@ def test_mocap2bag_writes_the_tilt_by_default_and_load_bag_reads_it(tmp_path, ca
                            '--no-tilt']) == 0
     with pytest.raises(BagError, match='body_tilt_x'):
         load_bag(tmp_path / 'c', rate=120.0, tilt=True)
+    # if_present: the channels when the bag has them, else the joints alone
+    (maybe,) = load_bag(tmp_path / 'b', rate=120.0, tilt=IF_PRESENT)
+    assert maybe.joint_names == tilted.joint_names
+    (maybe,) = load_bag(tmp_path / 'c', rate=120.0, tilt=IF_PRESENT)
+    assert maybe.joint_names == plain.joint_names
+    with pytest.raises(ValueError, match='tilt must be'):
+        load_bag(tmp_path / 'c', tilt='yes')

@@ -36,6 +36,7 @@ BAG_VERSION = 9
 STORAGES = {'sqlite3': StoragePlugin.SQLITE3, 'mcap': StoragePlugin.MCAP}
 DEFAULT_START_NS = 1_000_000_000   # stamps start at 1 s: a zero stamp means "not stamped"
 _NS = 1_000_000_000
+IF_PRESENT = 'if_present'   # load_bag(tilt=...): the tilt channels when the bag has them
 
 _TYPESTORE = None
 
@@ -202,15 +203,20 @@ def load_bag(path, topic=JOINT_TOPIC, rate=30.0, label=None, joint_names=None, t
     Joints are matched by name (any order, extra joints ignored, a missing one is an error).
     Frames are timed by header stamps, or by bag timestamps when any stamp is zero, and
     resampled onto a regular grid from each segment's first frame. joint_names: default the
-    robot's; tilt: the body tilt channels (core.tilt, e.g. from mocap2bag) follow them
-    (a bag without them is then an error naming them).
+    robot's; tilt: True: the body tilt channels (core.tilt, e.g. from mocap2bag) follow them
+    (a bag without them is then an error naming them); IF_PRESENT: they do when the first
+    message has them (then every message must); False: the joints alone.
     """
+    if tilt not in (True, False, IF_PRESENT):
+        raise ValueError(f'tilt must be True, False or {IF_PRESENT!r}, got {tilt!r}')
     joint_names = tuple(joint_names) if joint_names is not None else load_robot().joint_names
-    if tilt:
-        joint_names += tuple(n for n in TILT_CHANNELS if n not in joint_names)
     samples, labels = _read(path, topic)
     if not samples:
         raise BagError(path, None, f'topic {topic!r} has no messages')
+    if tilt == IF_PRESENT:
+        tilt = all(n in samples[0][1].name for n in TILT_CHANNELS)
+    if tilt:
+        joint_names += tuple(n for n in TILT_CHANNELS if n not in joint_names)
     bag_ns, stamp_ns, positions = _positions(path, topic, samples, joint_names)
     times = stamp_ns if (stamp_ns > 0).all() else bag_ns
     marks = sorted(labels, key=lambda x: x[0])

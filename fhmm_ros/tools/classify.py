@@ -14,7 +14,6 @@ import json
 import pathlib
 import sys
 
-from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.library import load_library
 import numpy as np
 
@@ -26,13 +25,9 @@ def motions_of(path, rate, tilt=False):
     """Return [(segment index or None, Motion)] for an .amc take (with tilt) or a bag."""
     path = pathlib.Path(path)
     if (path / 'metadata.yaml').is_file() or path.suffix in ('.db3', '.mcap'):
-        from fhmm_ros.mocap import BagError, load_bag
-        try:
-            motions = load_bag(path, rate=rate, tilt=tilt)
-        except BagError as exc:           # a bag without the tilt: the joints alone
-            if not tilt or not any(n in str(exc) for n in TILT_CHANNELS):
-                raise
-            motions = load_bag(path, rate=rate)
+        from fhmm_ros.mocap import load_bag
+        from fhmm_ros.mocap.bag import IF_PRESENT
+        motions = load_bag(path, rate=rate, tilt=IF_PRESENT if tilt else False)
         return [(k if len(motions) > 1 else None, m) for k, m in enumerate(motions)]
     from fhmm_ros.mocap import load_map, load_motion
     if 'default' not in _MAPS:       # parsing the retargeting map once saves 50 ms a take
