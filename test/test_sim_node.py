@@ -9,7 +9,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 from test_nodes_support import spin_until
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -38,6 +38,8 @@ class Probe:
         self.states, self.poses, self.diagnostics = [], [], []
         self.node.create_subscription(JointState, 'joint_states', self.states.append, 1000)
         self.node.create_subscription(PoseStamped, 'sim/base_pose', self.poses.append, 1000)
+        self.imus = []
+        self.node.create_subscription(Imu, 'sim/imu', self.imus.append, 1000)
         self.node.create_subscription(DiagnosticArray, '/diagnostics',
                                       self.diagnostics.append, 100)
 
@@ -166,12 +168,49 @@ def test_base_pose_of_a_hung_robot_stays_put(sim):
     assert probe.diagnostic('fallen') in (None, 'False')
 
 
+def test_imu_is_the_torso_orientation_at_the_joint_states_stamps(sim):
+    from fhmm_ros.core.tilt import tilt_of_quaternion
+    node, probe = sim
+    assert probe.wait_for(lambda: len(probe.imus) >= 20 and len(probe.poses) >= 20)
+    stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in probe.poses}
+    for imu in probe.imus[:20]:
+        assert (imu.header.stamp.sec, imu.header.stamp.nanosec) in stamps
+        assert imu.header.frame_id == 'body_link'
+        assert imu.linear_acceleration_covariance[0] == -1.0
+        q = imu.orientation
+        np.testing.assert_allclose(tilt_of_quaternion(q.x, q.y, q.z, q.w), 0.0, atol=1e-9)
+        w = imu.angular_velocity
+        assert abs(w.x) + abs(w.y) + abs(w.z) < 1e-9      # hung: it does not turn
+
+
+def test_a_recognizer_takes_the_body_tilt_from_the_sims_imu(sim):
+    from fhmm_ros.nodes.recognizer import Recognizer
+    node, probe = sim
+    recognizer = Recognizer(cli_args=['--ros-args', '-r', 'imu:=sim/imu'],
+                            parameter_overrides=[Parameter('body_tilt', value='imu')])
+    probe.executor.add_node(recognizer)
+    try:
+        assert recognizer.library.observes_tilt
+        assert probe.wait_for(lambda: recognizer.stats.accepted >= 50)
+        assert recognizer.imu_stats.rejected == 0
+        # only joint_states that came before the first Imu may be refused (topics are not
+        # ordered with each other); after it every one has an Imu sample at its stamp
+        assert recognizer.stats.rejected == recognizer.stats.reasons['no_imu'] <= 2
+        np.testing.assert_allclose(recognizer.imu.samples[-1][1], 0.0, atol=1e-9)  # hung
+    finally:
+        probe.executor.remove_node(recognizer)
+        recognizer.destroy_node()
+
+
 @pytest.mark.parametrize('sim', [{'fixed_base': False}], indirect=True)
 def test_free_standing_robot_stands_at_rest(sim):
     node, probe = sim
     assert probe.wait_for(lambda: node.sim.time > 1.0)
     z = probe.poses[-1].pose.position.z
     assert 0.25 < z < 0.3, z
+    from fhmm_ros.core.tilt import tilt_of_quaternion
+    q = probe.imus[-1].orientation
+    assert np.linalg.norm(tilt_of_quaternion(q.x, q.y, q.z, q.w)) < 0.1    # upright
     assert probe.wait_for(lambda: probe.diagnostic('fallen') is not None)
     assert probe.diagnostic('fallen') == 'False'
 

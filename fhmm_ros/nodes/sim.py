@@ -4,8 +4,10 @@ sim: a simulated ROBOTIS OP3 (MuJoCo, headless) that executes joint trajectories
 Subscribes joint_trajectory (trajectory_msgs/JointTrajectory) with the contract of
 ros2_control's joint_trajectory_controller (see fhmm_ros.sim.trajectory) and drives the
 model's position servos with the sampled setpoint. Publishes joint_states
-(sensor_msgs/JointState: the 20 joints' position, velocity, effort) and ~/base_pose
-(geometry_msgs/PoseStamped, frame "world") at rate_hz of simulated time, and /diagnostics
+(sensor_msgs/JointState: the 20 joints' position, velocity, effort), ~/base_pose
+(geometry_msgs/PoseStamped, frame "world") and ~/imu (sensor_msgs/Imu of the torso, frame
+"body_link": orientation and angular velocity, an ideal IMU without acceleration; the
+recognizer's body_tilt:=imu reads it) at rate_hz of simulated time, and /diagnostics
 (tracking error, fallen, trajectories refused by reason). Service ~/reset (std_srvs/Trigger)
 puts the robot back in its start pose. Stamps are the node's start time plus simulated time,
 so with real_time_factor 1 they follow the ROS clock; a trajectory's non-zero header.stamp
@@ -23,7 +25,7 @@ from geometry_msgs.msg import PoseStamped
 import numpy as np
 from rclpy.node import Node
 from rclpy.time import Time
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
@@ -88,6 +90,8 @@ class Sim(Node):
                                                 **common.OVERRIDABLE)
         self.pub_pose = self.create_publisher(PoseStamped, '~/base_pose', common.RELIABLE_10,
                                               **common.OVERRIDABLE)
+        self.pub_imu = self.create_publisher(Imu, '~/imu', common.RELIABLE_10,
+                                             **common.OVERRIDABLE)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics',
                                               common.RELIABLE_10, **common.OVERRIDABLE)
         self.create_subscription(JointTrajectory, 'joint_trajectory', self._on_trajectory,
@@ -175,7 +179,20 @@ class Sim(Node):
     def _publish_state(self):
         sim = self.sim
         stamp = self.stamp(sim.time)
-        q = sim.positions()
+        position, quat = sim.base_pose()
+        pose = PoseStamped()
+        pose.header.stamp, pose.header.frame_id = stamp, 'world'
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = position.tolist()
+        (pose.pose.orientation.w, pose.pose.orientation.x, pose.pose.orientation.y,
+         pose.pose.orientation.z) = quat.tolist()
+        imu = Imu()
+        imu.header.stamp, imu.header.frame_id = stamp, 'body_link'
+        imu.orientation = pose.pose.orientation
+        (imu.angular_velocity.x, imu.angular_velocity.y,
+         imu.angular_velocity.z) = sim.base_angular_velocity().tolist()
+        imu.linear_acceleration_covariance[0] = -1.0      # not simulated
+        self.pub_imu.publish(imu)          # before the joints: a consumer pairing them by
+        q = sim.positions()                # stamp usually has the Imu first
         msg = JointState()
         msg.header.stamp = stamp
         msg.name = list(self.robot.joint_names)
@@ -183,12 +200,6 @@ class Sim(Node):
         msg.velocity = sim.velocities().tolist()
         msg.effort = sim.efforts().tolist()
         self.pub_states.publish(msg)
-        position, quat = sim.base_pose()
-        pose = PoseStamped()
-        pose.header.stamp, pose.header.frame_id = stamp, 'world'
-        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = position.tolist()
-        (pose.pose.orientation.w, pose.pose.orientation.x, pose.pose.orientation.y,
-         pose.pose.orientation.z) = quat.tolist()
         self.pub_pose.publish(pose)
         self.stats.published += 1
         self._errors.append(float(np.mean((q - self._setpoint) ** 2)))

@@ -122,6 +122,13 @@ class RobotSim:
         """Return the torso's world position (3,) and orientation quaternion (w, x, y, z)."""
         return (self.data.xpos[self.base_id].copy(), self.data.xquat[self.base_id].copy())
 
+    def base_angular_velocity(self):
+        """Return the torso's angular velocity (3,) in rad/s, in its own frame (a gyro's)."""
+        mujoco, out = _mujoco(), np.zeros(6)     # [angular, linear], local frame (flag 1)
+        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self.base_id,
+                                 out, 1)
+        return out[:3]
+
     def tilt_deg(self):
         """Return the angle between the torso's z axis and the vertical, degrees."""
         z = self.data.xmat[self.base_id].reshape(3, 3)[:, 2]
