@@ -9,7 +9,7 @@
     models_dir: ''            # '' = the default HDM05 library shipped inside the package
     mode: window              # window (sliding, mid-stream) | segment (since ~/reset or a gap)
                               # | continuous (switching model over the library, since start)
-    window_s: 0.0             # window length, seconds; 0 = the library's calibrated one (1 s)
+    window_s: 0.0             # window length, seconds; 0 = the library's calibrated one (0.5 s)
     window_scales: [0.0]      # window lengths scored together, x window_s; [0.0] = the library's
     label_map: true           # window mode: label by the library's label map, if it has one
     body_tilt: auto           # library observing the body tilt: auto (use body_tilt_x/y of

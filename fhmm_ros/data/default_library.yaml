@@ -26,23 +26,56 @@ licence: CC-BY-SA-3.0
 # index as the record of how the settings were chosen (figures of the evaluate_lopo run).
 recognition:
   normaliser: none
-  window_s: 1.0
-  window_scales: [1.0, 1.5, 3.0]   # window mode scores 1, 1.5 and 3 s windows together (LOPO)
+  window_s: 0.5
+  window_scales: [1.0, 3.0, 6.0]   # window mode scores 0.5, 1.5 and 3 s windows together (LOPO)
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t 10 / none / window 1+1.5+3 s
-    # stage 6 (session 14): the body tilt channels (train --body-tilt, LOPO +bW), weights 0.5 to
-    # 8 beside none; the choice rule's terms from evaluate_lopo --screen (whole takes and window
-    # results, 1+1.5+3 s, argmax, nothing thresholded); segment and continuous modes not rerun
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t 10 / none / window 0.5+1.5+3 s
+    # stage 7 (session 15): the window lengths again, for the tilt library. Eight candidates
+    # screened by the choice rule's terms (evaluate_lopo --screen); the whole protocol for the
+    # screen's choice, merged with stage 6's whole run of 1+1.5+3 s: every fold's inner folds
+    # pick 0.5+1.5+3 s. The figures below are that whole run's (every calibration chosen on the
+    # inner folds; streams carrying the tilt)
     figures:
       take_accuracy: 1.0
       takes: 188
       take_right: 188
-      window_accuracy: 0.9103
-      window_right: 1786
+      worst_class: depositFloorR     # every class 100 %
+      window_accuracy: 0.9128
+      window_right: 1791
       window_results: 1962
-      by_fold: {bd: {takes: 62/62, window: 0.921}, bk: {takes: 65/65, window: 0.889}, dg: {takes: 61/61, window: 0.933}}
+      window_accuracy_thresholded: 0.8986
+      window_false_unknown: 0.0148
+      segment_accuracy: 0.8656
+      segments: 186
+      segment_take_accuracy: 0.9255
+      boundary_error_median_s: 0.2333
+      switching_segment_accuracy: 0.9767
+      switching_segments: 172
+      switching_segment_take_accuracy: 0.984
+      switching_boundary_error_median_s: 0.0333
+      continuous_accuracy: 0.9098
+      continuous_accuracy_thresholded: 0.8976
+      continuous_segment_accuracy: 0.8925
+      continuous_segments: 186
+      continuous_boundary_error_median_s: 0.0667
+      false_unknown_takes: 0.0053
+      false_label_takes: 0.8883
+      false_label_window: 0.9482
+      continuous_false_unknown: 0.0148
+      continuous_false_label: 0.9497
+      by_fold: {bd: {takes: 62/62, window: 0.916}, bk: {takes: 65/65, window: 0.902}, dg: {takes: 61/61, window: 0.928}}
       # the same fold libraries on streams without the tilt (scored by their marginal models)
-      joints_alone: {take_right: 185, window_accuracy: 0.8588}
+      joints_alone: {take_right: 185, window_accuracy: 0.8563}
+    stage_7_windows:
+      inner_sum: {0.5+1.5+3: 5.558, 1+2: 5.551, 0.5+1+3: 5.550, 0.75+1.5+3: 5.549, 1+1.5+3: 5.538, 1+2+4: 5.490, 1+1.5+3+5: 5.489, 1.5+3: 5.475}
+      outer_window: {0.5+1.5+3: 0.913, 1+2: 0.910, 0.5+1+3: 0.918, 0.75+1.5+3: 0.914, 1+1.5+3: 0.910, 1+2+4: 0.891, 1+1.5+3+5: 0.893, 1.5+3: 0.879}
+      whole_protocol:
+        1+1.5+3: {window: 0.9103, window_thresholded: 0.8986, label_segments: 0.8763, switching_segments: 0.9767, continuous: 0.9098, continuous_segments: 0.8925, joints_alone_window: 0.8588}
+        0.5+1.5+3: {window: 0.9128, window_thresholded: 0.8986, label_segments: 0.8656, switching_segments: 0.9767, continuous: 0.9098, continuous_segments: 0.8925, joints_alone_window: 0.8563}
+      command: 'evaluate_lopo --screen --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25+b4 --windows 1+1.5+3 0.5+1+3 0.75+1.5+3 1+2 1+2+4 1.5+3 0.5+1.5+3 1+1.5+3+5, then evaluate_lopo --settings (the same) --windows 0.5+1.5+3 --merge <the whole run of 1+1.5+3>'
+    # stage 6 (session 14): the body tilt channels (train --body-tilt, LOPO +bW), weights 0.5 to
+    # 8 beside none; the choice rule's terms from evaluate_lopo --screen (whole takes and window
+    # results, 1+1.5+3 s, argmax, nothing thresholded); x4 then ran whole (stage 7)
     stage_6_tilt:
       inner_sum: {none: 5.343, x0.5: 5.414, x1: 5.478, x2: 5.527, x4: 5.538, x8: 5.489}
       outer:

@@ -14,20 +14,20 @@ recognition:
     offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
       jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
       sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-    threshold: {segment: -21.461122790979626, window: -28.757187235514984, continuous: -35.665696965528674}
-    lag_s: 0.75
+    threshold: {segment: -21.461122790979626, window: -30.256306901289705, continuous: -44.529875107618224}
+    lag_s: 0.375
     continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
     segment_switching: {switch: 0.01, scale: 0.03, entry: start, end_switch: null}
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -23.066156321167306, window: -36.177397940854775, continuous: -42.59655284211876}
-  lag_s: 0.75
+  threshold: {segment: -23.066156321167306, window: -37.91423097344605, continuous: -52.106565485077574}
+  lag_s: 0.375
   continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
   segment_switching: {switch: 1.0e-05, scale: 0.03, entry: uniform, end_switch: 0.01}
   normaliser: none
-  window_s: 1.0
-  window_scales: [1.0, 1.5, 3.0]
+  window_s: 0.5
+  window_scales: [1.0, 3.0, 6.0]
   unknown_quantile: 0.02
   chosen_by: leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and thresholds from the held-out
     scores of the folds trained on all but one performer
@@ -36,19 +36,53 @@ recognition:
     '10', --init, segments, --speeds, '0.8', '1.25', --body-tilt, '4']
   lopo:
     choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t
-      10 / none / window 1+1.5+3 s
+      10 / none / window 0.5+1.5+3 s
     figures:
       take_accuracy: 1.0
       takes: 188
       take_right: 188
-      window_accuracy: 0.9103
-      window_right: 1786
+      worst_class: depositFloorR
+      window_accuracy: 0.9128
+      window_right: 1791
       window_results: 1962
+      window_accuracy_thresholded: 0.8986
+      window_false_unknown: 0.0148
+      segment_accuracy: 0.8656
+      segments: 186
+      segment_take_accuracy: 0.9255
+      boundary_error_median_s: 0.2333
+      switching_segment_accuracy: 0.9767
+      switching_segments: 172
+      switching_segment_take_accuracy: 0.984
+      switching_boundary_error_median_s: 0.0333
+      continuous_accuracy: 0.9098
+      continuous_accuracy_thresholded: 0.8976
+      continuous_segment_accuracy: 0.8925
+      continuous_segments: 186
+      continuous_boundary_error_median_s: 0.0667
+      false_unknown_takes: 0.0053
+      false_label_takes: 0.8883
+      false_label_window: 0.9482
+      continuous_false_unknown: 0.0148
+      continuous_false_label: 0.9497
       by_fold:
-        bd: {takes: 62/62, window: 0.921}
-        bk: {takes: 65/65, window: 0.889}
-        dg: {takes: 61/61, window: 0.933}
-      joints_alone: {take_right: 185, window_accuracy: 0.8588}
+        bd: {takes: 62/62, window: 0.916}
+        bk: {takes: 65/65, window: 0.902}
+        dg: {takes: 61/61, window: 0.928}
+      joints_alone: {take_right: 185, window_accuracy: 0.8563}
+    stage_7_windows:
+      inner_sum: {0.5+1.5+3: 5.558, 1+2: 5.551, 0.5+1+3: 5.55, 0.75+1.5+3: 5.549, 1+1.5+3: 5.538, 1+2+4: 5.49,
+        1+1.5+3+5: 5.489, 1.5+3: 5.475}
+      outer_window: {0.5+1.5+3: 0.913, 1+2: 0.91, 0.5+1+3: 0.918, 0.75+1.5+3: 0.914, 1+1.5+3: 0.91, 1+2+4: 0.891,
+        1+1.5+3+5: 0.893, 1.5+3: 0.879}
+      whole_protocol:
+        1+1.5+3: {window: 0.9103, window_thresholded: 0.8986, label_segments: 0.8763, switching_segments: 0.9767,
+          continuous: 0.9098, continuous_segments: 0.8925, joints_alone_window: 0.8588}
+        0.5+1.5+3: {window: 0.9128, window_thresholded: 0.8986, label_segments: 0.8656, switching_segments: 0.9767,
+          continuous: 0.9098, continuous_segments: 0.8925, joints_alone_window: 0.8563}
+      command: evaluate_lopo --screen --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25+b4 --windows 1+1.5+3
+        0.5+1+3 0.75+1.5+3 1+2 1+2+4 1.5+3 0.5+1.5+3 1+1.5+3+5, then evaluate_lopo --settings (the same)
+        --windows 0.5+1.5+3 --merge <the whole run of 1+1.5+3>
     stage_6_tilt:
       inner_sum: {none: 5.343, x0.5: 5.414, x1: 5.478, x2: 5.527, x4: 5.538, x8: 5.489}
       outer:
