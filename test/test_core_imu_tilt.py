@@ -2,6 +2,7 @@
 from fhmm_ros.core.engine import Rejected
 from fhmm_ros.core.imu_tilt import ImuTilt, NO_IMU, rotation_of_rpy
 from fhmm_ros.core.tilt import up_of_quaternion
+from hypothesis import given, settings, strategies as st
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -82,3 +83,28 @@ def test_bad_imu_messages_are_refused_by_reason_and_a_restart_is_accepted():
 def test_bad_settings_are_refused(kwargs):
     with pytest.raises(ValueError):
         ImuTilt(**kwargs)
+
+
+ANY = st.floats(allow_nan=True, allow_infinity=True, width=64)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True, database=None)
+@given(st.lists(st.tuples(ANY, st.tuples(ANY, ANY, ANY, ANY), st.sampled_from([0.0, -1.0, 1e9])),
+                max_size=30), st.lists(ANY, max_size=10))
+def test_any_imu_input_gives_a_finite_tilt_or_a_refusal(messages, lookups):
+    """Garbage in: every push and lookup returns finite unit-bounded tilt or raises Rejected."""
+    source = ImuTilt(max_age_s=0.5)
+    for stamp, q, cov in messages:
+        try:
+            tilt = source.push(stamp, q, cov)
+        except Rejected:
+            continue
+        assert np.isfinite(tilt).all() and np.all(np.abs(tilt) <= 1 + 1e-9)
+    assert all(np.isfinite(s) for s, _ in source.samples)
+    for stamp in lookups:
+        try:
+            tilt = source.at(stamp)
+        except Rejected as err:
+            assert err.reason == NO_IMU
+            continue
+        assert np.isfinite(tilt).all() and np.all(np.abs(tilt) <= 1 + 1e-9)

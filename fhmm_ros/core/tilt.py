@@ -53,10 +53,11 @@ def up_of_quaternion(x, y, z, w):
     orientation has covariance[0] == -1 and must not get here).
     """
     q = np.array([x, y, z, w], dtype=float)
-    norm = np.linalg.norm(q)
-    if not np.isfinite(norm) or norm < 1e-9:
+    scale = np.max(np.abs(q))        # first: no overflow in the norm of a huge quaternion
+    if not np.isfinite(scale) or scale == 0 or np.linalg.norm(q / scale) * scale < 1e-9:
         raise ValueError(f'orientation quaternion {q.tolist()} is zero or not finite')
-    x, y, z, w = q / norm
+    q /= scale
+    x, y, z, w = q / np.linalg.norm(q)
     # the last row of the rotation matrix of (x, y, z, w)
     return np.array([2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)])
 
