@@ -13,7 +13,8 @@ one process group, stopped with one SIGINT at the end:
   /robot/generator   imitate:=true, recognizer/label:=/human/recognizer/label
                      -> /robot/joint_trajectory
   /robot/sim         -> /robot/joint_states, /robot/sim/base_pose
-  /robot/recognizer  (segment mode) on /robot/joint_states -> /robot/recognizer/label
+  /robot/recognizer  (segment mode; reliable joint_states) on /robot/joint_states
+                     -> /robot/recognizer/label
 The demo ends the robot recognizer's segment (~/reset) when the motion starts (after the
 generator's lead-in from the robot's pose: the motion's duration is known from the library)
 and again at its last point, so it scores exactly the motion the robot performed, and prints
@@ -38,7 +39,11 @@ NODE_ARGS = {
     'generator': ('generator', '/robot', ['-r', 'recognizer/label:=/human/recognizer/label',
                                           '-p', 'imitate:=true']),
     'sim': ('sim', '/robot', []),
-    'robot recognizer': ('recognizer', '/robot', ['-p', 'mode:=segment']),
+    # reliable: the demo counts the sim's joint_states it received (best effort may drop some
+    # on a loaded machine; the sim publishes them reliably)
+    'robot recognizer': ('recognizer', '/robot', [
+        '-p', 'mode:=segment',
+        '-p', 'qos_overrides./robot/joint_states.subscription.reliability:=reliable']),
 }
 
 
