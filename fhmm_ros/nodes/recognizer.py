@@ -145,6 +145,7 @@ class Recognizer(Node):
         self._published_frames = 0                # engine.frames_scored at the last result
         self._last_rx = None
         self.stats = common.Counters(REASONS)
+        self._refusal_loggers = {}
         self._latency = collections.deque(maxlen=10_000)
         self._stamp_lag = collections.deque(maxlen=10_000)
 
@@ -291,14 +292,8 @@ class Recognizer(Node):
             self._last_stamp_msg = stamp_msg
             if self.engine.mode in LIVE_MODES:
                 self._publish_window(stamp)
-        except Rejected as exc:
-            self.stats.reject(exc.reason)
-            self.get_logger().warning(f'joint_states refused ({exc.reason}): {exc}',
-                                      throttle_duration_sec=5.0)
         except Exception as exc:   # never let a callback raise: count it and go on
-            self.stats.reject('internal_error')
-            self.get_logger().error(f'joint_states callback failed: {type(exc).__name__}: '
-                                    f'{exc}', throttle_duration_sec=5.0)
+            self._refuse(self.stats, 'joint_states', exc)
         self._latency.append(time.perf_counter() - start)
 
     def _stamp_of(self, msg):
@@ -315,14 +310,23 @@ class Recognizer(Node):
             self.imu.push(stamp.sec + stamp.nanosec * 1e-9, (q.x, q.y, q.z, q.w),
                           msg.orientation_covariance[0])
             self.imu_stats.accepted += 1
-        except Rejected as exc:
-            self.imu_stats.reject(exc.reason)
-            self.get_logger().warning(f'imu refused ({exc.reason}): {exc}',
-                                      throttle_duration_sec=5.0)
         except Exception as exc:   # never let a callback raise: count it and go on
-            self.imu_stats.reject('internal_error')
-            self.get_logger().error(f'imu callback failed: {type(exc).__name__}: {exc}',
-                                    throttle_duration_sec=5.0)
+            self._refuse(self.imu_stats, 'imu', exc)
+
+    def _refuse(self, stats, topic, exc):
+        """Count a refused message by its reason and log it, throttled per topic."""
+        # rclpy throttles per logger and call site: one child logger per topic keeps a burst
+        # on one topic from hiding the other's messages
+        if topic not in self._refusal_loggers:
+            self._refusal_loggers[topic] = self.get_logger().get_child(topic)
+        logger = self._refusal_loggers[topic]
+        if isinstance(exc, Rejected):
+            stats.reject(exc.reason)
+            logger.warning(f'{topic} refused ({exc.reason}): {exc}', throttle_duration_sec=5.0)
+        else:
+            stats.reject('internal_error')
+            logger.error(f'{topic} callback failed: {type(exc).__name__}: {exc}',
+                         throttle_duration_sec=5.0)
 
     def _publish_window(self, stamp):
         if stamp < self._last_publish:          # the stream restarted from earlier stamps
