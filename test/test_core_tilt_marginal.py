@@ -3,8 +3,9 @@ from fhmm_ros.core import FactorialHMM, GaussianHMM
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.marginal import marginal
 from fhmm_ros.core.scoring import Emission
-from fhmm_ros.core.tilt import (joint_channels, TILT_CHANNELS, tilt_of_quaternion,
-                                tilt_of_rotation)
+from fhmm_ros.core.tilt import (joint_channels, TILT_CHANNELS, tilt_columns, tilt_of_quaternion,
+                                tilt_of_rotation, WITHOUT_TILT)
+from fhmm_ros.library.errors import LibraryError
 from fhmm_ros.library.models import Library, MotionModel
 import numpy as np
 import pytest
@@ -127,3 +128,44 @@ def test_a_library_marginal_drops_the_tilt_from_positions_and_velocities():
         assert joints.log_likelihoods(X[:, :2])[part.label] == pytest.approx(want, rel=1e-12)
     with pytest.raises(KeyError, match='no channels'):
         lib.marginal(['a', 'zz'])
+
+
+def unscored_library(rng, unscored, names=('a', 'b', 'c') + TILT_CHANNELS):
+    features = FeatureMap(2, 0.2)
+    models = [MotionModel(label=x, model=hmm(rng, D=2 * len(names), N=3), joint_names=names,
+                          rate_hz=30.0, features=features, emission=Emission(10.0))
+              for x in 'pq']
+    record = {'window_s': 1.0, 'unscored': unscored,
+              WITHOUT_TILT: {'threshold': {'window': -3.0}}}
+    return Library(models, records={'recognition': record})
+
+
+def test_recognition_view_scores_the_marginal_without_the_unscored_joints():
+    rng = np.random.default_rng(8)
+    lib = unscored_library(rng, ['b'])
+    view = lib.recognition_view()
+    assert view.joint_names == ('a', 'c') + TILT_CHANNELS
+    assert view.recognition_view() is view          # the joints are already out
+    X = rng.normal(size=(15, 4))               # a, c and the tilt: what the view scores
+    kept = [0, 2, 3, 4, 5, 7, 8, 9]             # their positions and velocities of the full
+    for full in lib:
+        sliced = GaussianHMM(n_states=3, topology='ergodic')    # the oracle: sliced by hand
+        sliced.startprob_, sliced.transmat_ = full.model.startprob_, full.model.transmat_
+        sliced.means_, sliced.covars_ = full.model.means_[:, kept], full.model.covars_[:, kept]
+        want = Emission(10.0).score(sliced, FeatureMap(2, 0.2).transform(
+            X, 30.0, tilt_columns(view.joint_names))) / len(X)
+        assert view.log_likelihoods(X)[full.label] == pytest.approx(want, rel=1e-12)
+    # the record was calibrated on the view: kept whole, so the joints alone still find theirs
+    assert view.records['recognition'] == lib.records['recognition']
+    joints = view.without_tilt()
+    assert joints.joint_names == ('a', 'c')
+    assert joints.records['recognition']['threshold'] == {'window': -3.0}
+    assert joints.records['marginal_of'] == ['b', *TILT_CHANNELS]
+    assert unscored_library(rng, []).recognition_view().joint_names == lib.joint_names
+
+
+@pytest.mark.parametrize('bad, match', [(['zz'], 'no joints'), ('b', 'list of joint names'),
+                                        ([TILT_CHANNELS[0]], 'tilt channels')])
+def test_recognition_view_refuses_a_bad_unscored_list(bad, match):
+    with pytest.raises(LibraryError, match=match):
+        unscored_library(np.random.default_rng(9), bad).recognition_view()

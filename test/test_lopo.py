@@ -64,7 +64,7 @@ def test_velocity_settings_parse_name_and_keep_old_cache_keys():
                               if 'velocity' not in k and k not in ('emission_dof', 'states_per_s',
                                                                    'recentre', 'init',
                                                                    'floor_relative', 'speeds',
-                                                                   'tilt')}
+                                                                   'tilt', 'unscored')}
     takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
     assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
     with pytest.raises(ValueError):
@@ -517,3 +517,40 @@ def test_the_screen_refuses_what_it_does_not_compute(capsys):
             evaluate_lopo.main(['no_data', '--screen', *extra])
         assert exit_.value.code == 2
         assert '--screen takes no' in capsys.readouterr().err
+
+
+class _Named:
+    def __init__(self, names):
+        self.joint_names = tuple(names)
+
+
+def test_unscored_joints_share_the_fold_training_and_score_the_marginal(tmp_path):
+    u = lopo.Settings(**lopo.parse_settings('hmm:3@0.03+t5+uj1'))
+    t = lopo.Settings(**lopo.parse_settings('hmm:3@0.03+t5'))
+    assert u.unscored == ('j1',) and u.record()['unscored'] == ['j1']
+    assert u.name == 'HMM-3 floor 0.03, Student-t 5, not scoring j1'
+    assert u.training_record() == t.training_record()
+    rng = np.random.default_rng(1)
+    X = np.cumsum(rng.normal(0, 0.05, (40, 3)), axis=0)
+    takes = [('a', 'HDM_bd_a_1', 'bd', X, _Named(['j0', 'j1', 'j2']))]
+    assert lopo.fingerprint(u, takes) == lopo.fingerprint(t, takes)   # one training
+    model = GaussianHMM(n_states=3, n_iter=3, random_state=0).fit([X])
+    folder = tmp_path / f'hmm-{lopo.fingerprint(t, takes)}'
+    save_library(folder, [MotionModel('a', model, ('j0', 'j1', 'j2'), 30.0)])
+    from fhmm_ros.experiments import provenance
+    (folder / lopo.TRAINED_BY).write_text(provenance.training_code())
+    lib = lopo.fold_library(takes, u, tmp_path)
+    assert lib.joint_names == ('j0', 'j2') and lib.emission == Emission(5.0)
+    cut = lopo.scored_takes(lib, takes)
+    assert np.array_equal(cut[0][3], X[:, [0, 2]]) and lopo.scored_takes(lib, cut) == cut
+    sliced = GaussianHMM(n_states=3)                  # the oracle: the model sliced by hand
+    sliced.startprob_, sliced.transmat_ = model.startprob_, model.transmat_
+    sliced.means_, sliced.covars_ = model.means_[:, [0, 2]], model.covars_[:, [0, 2]]
+    assert lopo.take_scores(lib, takes)[0, 0] == pytest.approx(
+        Emission(5.0).score(sliced, X[:, [0, 2]]) / 40, rel=1e-12)
+    with pytest.raises(ValueError, match='no channels'):
+        lopo.scored_takes(lib, [('a', 'n', 'bd', X[:, :2], _Named(['j0', 'j1']))])
+    with pytest.raises(ValueError, match='tilt channels'):
+        lopo.parse_settings('hmm:3@0.03+ubody_tilt_x')
+    with pytest.raises(ValueError, match='no joints'):
+        lopo.fold_library(takes, replace(u, unscored=('zz',)), tmp_path)

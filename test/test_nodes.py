@@ -452,3 +452,27 @@ def test_body_tilt_imu_takes_the_tilt_from_imu_messages_by_stamp(ros, tilt_libra
     finally:
         probe.close()
         node.destroy_node()
+
+
+def test_joints_a_library_leaves_unscored_need_not_be_streamed(ros, tmp_path):
+    """A record listing the head as unscored: the recognizer scores and needs the rest only."""
+    from fhmm_ros.library import save_library
+    from fhmm_ros.nodes.recognizer import Recognizer
+    record = {**(LIB.records.get('recognition') or {}), 'unscored': ['head_pan', 'head_tilt']}
+    folder = save_library(tmp_path / 'lib', list(LIB), records={'recognition': record}).path
+    body = [i for i, n in enumerate(LIB.joint_names) if not n.startswith('head_')]
+    X = motion('squat1Reps')
+    node = Recognizer(parameter_overrides=[
+        Parameter('models_dir', value=str(folder)), Parameter('publish_rate_hz', value=0.0),
+        Parameter('threshold', value=-1e6)])
+    probe = Probe(node)
+    try:
+        assert node.library.joint_names == tuple(LIB.joint_names[i] for i in body)
+        probe.stream(X[:, body], names=[LIB.joint_names[i] for i in body])
+        assert probe.wait_for(lambda: node.stats.received == len(X))
+        assert probe.wait_for(lambda: len(probe.labels) >= len(X) - node.engine.min_frames)
+        assert node.stats.rejected == 0 and node.stats.accepted == len(X)
+        assert probe.labels[-1] == 'squat1Reps'
+    finally:
+        probe.close()
+        node.destroy_node()

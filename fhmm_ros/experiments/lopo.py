@@ -39,6 +39,7 @@ from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.tilt import is_tilt, WITHOUT_TILT
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
+from fhmm_ros.library.models import UNSCORED
 from fhmm_ros.training.tempo import check_speeds as tempo_speeds
 import numpy as np
 from scipy.optimize import minimize
@@ -104,10 +105,13 @@ class Settings:
     floor_relative: float = None   # floors per feature: this x its variance, >= min_covar
     speeds: tuple = None           # EM also sees each take replayed at these speeds (tempo)
     tilt: float = None             # the body tilt channels, times this weight (None: not)
+    unscored: tuple = None         # joints recognition leaves out (scored by the marginal)
 
     def __post_init__(self):
         if self.speeds is not None:     # a list from JSON: one hashable, canonical tuple
             object.__setattr__(self, 'speeds', tempo_speeds(self.speeds))
+        if self.unscored is not None:
+            object.__setattr__(self, 'unscored', check_unscored(self.unscored))
 
     @property
     def emission(self):
@@ -142,6 +146,8 @@ class Settings:
             name += f', body tilt x{self.tilt:g}'
         if self.emission_dof is not None:
             name += f', Student-t {self.emission_dof:g}'
+        if self.unscored is not None:
+            name += ', not scoring ' + ','.join(self.unscored)
         return name
 
     def record(self):
@@ -165,12 +171,17 @@ class Settings:
             out['speeds'] = list(self.speeds)
         if self.tilt is None:
             del out['tilt']
+        if self.unscored is None:
+            del out['unscored']
+        else:
+            out['unscored'] = list(self.unscored)
         return out
 
     def training_record(self):
-        """Return what training depends on (record() less the emission: scoring only)."""
+        """Return what training depends on (record() less the emission and unscored joints)."""
         out = self.record()
         out.pop('emission_dof', None)
+        out.pop('unscored', None)
         return out
 
     def train_arguments(self):
@@ -215,17 +226,19 @@ def parse_settings(text):
     (fhmm_ros.training.recentre); +seg starts EM from equal runs of each take instead of at
     random (GaussianHMM init 'segments'); +xS1,S2,... also trains on every take replayed at
     those speed factors (fhmm_ros.training.tempo); +bWEIGHT adds the body tilt channels
-    (fhmm_ros.core.tilt), times WEIGHT, to what the models observe.
+    (fhmm_ros.core.tilt), times WEIGHT, to what the models observe; +uJOINT,JOINT,...
+    leaves those joints out of recognition's scores (the models' exact marginal over the
+    others: Library.recognition_view), training unchanged.
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)(?:r([0-9.eE-]+))?'
                          r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
                          r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?(?:\+x([0-9.,eE]+))?'
-                         r'(?:\+b([0-9.eE]+))?', text.strip())
+                         r'(?:\+b([0-9.eE]+))?(?:\+u([A-Za-z0-9_,]+))?', text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
     (kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg, speeds,
-     tilt) = match.groups()
+     tilt, unscored) = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
@@ -252,7 +265,24 @@ def parse_settings(text):
         if not float(tilt) > 0:
             raise ValueError(f'setting {text!r}: the tilt weight must be positive')
         out['tilt'] = float(tilt)
+    if unscored is not None:
+        try:
+            out['unscored'] = check_unscored(unscored.split(','))
+        except ValueError as exc:
+            raise ValueError(f'setting {text!r}: {exc}') from None
     return out
+
+
+def check_unscored(names):
+    """Return joint names to leave unscored as a sorted, unique tuple; ValueError if bad."""
+    names = tuple(sorted({str(n).strip() for n in names}))
+    if not names or not all(names):
+        raise ValueError(f'unscored joints: expected joint names, got {list(names)!r}')
+    tilted = [n for n in names if is_tilt(n)]
+    if tilted:
+        raise ValueError(f'unscored joints: {tilted} are tilt channels (a setting without +b '
+                         'does not observe them)')
+    return names
 
 
 # -- data -------------------------------------------------------------------------------------
@@ -370,8 +400,10 @@ def fold_library(takes, settings, cache, jobs=1):
     Return the library trained on takes with settings, from the cache when it is there.
 
     Fold libraries are cached as trained (their frames scored as Gaussians); the settings'
-    emission is applied on loading, so settings differing only in it share one training.
-    A cached library trained by other code is retrained (see FoldCache).
+    emission and unscored joints are applied on loading (the returned library scores the
+    models' marginal without those joints: scored_takes gives it their columns), so settings
+    differing only in them share one training. A cached library trained by other code is
+    retrained (see FoldCache).
     """
     folder = pathlib.Path(cache) / f'{settings.kind}-{fingerprint(settings, takes)}'
     code = provenance.training_code()
@@ -383,15 +415,48 @@ def fold_library(takes, settings, cache, jobs=1):
             cache.stale.append(str(folder))
         lib = load_library(folder)
     else:
-        lib = train_models(takes, dataclasses.replace(settings, emission_dof=None), folder,
-                           jobs=jobs)
+        lib = train_models(takes, dataclasses.replace(settings, emission_dof=None,
+                                                      unscored=None), folder, jobs=jobs)
         stamp.write_text(code + '\n', encoding='utf-8')
-    return lib.scored_by(settings.emission)
+    lib = lib.scored_by(settings.emission)
+    if settings.unscored is None:
+        return lib
+    missing = sorted(set(settings.unscored) - set(lib.joints))
+    if missing:
+        raise ValueError(f'{settings.name}: the library has no joints {missing}')
+    return lib.marginal([n for n in lib.joint_names if n not in settings.unscored])
+
+
+def scored_takes(lib, takes):
+    """
+    Return takes with the columns lib scores, in its order (lopo take tuples).
+
+    A take's Motion names its columns as loaded; a library scoring fewer channels
+    (Settings.unscored) gets those columns, the Motion kept. A take already cut (fewer
+    columns than its Motion names) or without a Motion must have lib's number of columns;
+    ValueError otherwise.
+    """
+    names = tuple(lib.joint_names)
+    out = []
+    for label, name, who, X, m in takes:
+        have = None if m is None else tuple(m.joint_names)
+        if have is None or X.shape[1] != len(have):    # unnamed, or cut before for lib
+            if X.shape[1] != len(names):
+                raise ValueError(f'take {name}: {X.shape[1]} columns, the library scores '
+                                 f'{len(names)}')
+        elif have != names:
+            missing = [n for n in names if n not in have]
+            if missing:
+                raise ValueError(f'take {name}: no channels {missing} for the library')
+            X = X[:, [have.index(n) for n in names]]
+        out.append((label, name, who, X, m))
+    return out
 
 
 # -- scoring ----------------------------------------------------------------------------------
 def take_scores(lib, takes):
     """Return (n_takes, n_models) log-likelihood per frame of every take under every model."""
+    takes = scored_takes(lib, takes)
     with np.errstate(all='ignore'):
         observed = [lib.observations(t[3]) for t in takes]
         return np.array([[m.score(Y) / len(Y) for m in lib] for Y in observed])
@@ -446,6 +511,7 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
     takes in stream order.
     """
     rate = lib.rate_hz
+    takes = scored_takes(lib, takes)
     order = stream_order(len(takes), seed)
     window_s, scales = window_spec(window_s)
     engine_options.setdefault('window_scales', scales)
@@ -1020,7 +1086,8 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
             'chosen_by': 'leave-one-performer-out (fhmm_ros.experiments.lopo); offsets and '
             'thresholds from the held-out scores of the folds trained on all but one '
             'performer',
-            'train_arguments': settings.train_arguments()}
+            'train_arguments': settings.train_arguments(),
+            **({} if settings.unscored is None else {UNSCORED: list(settings.unscored)})}
 
 
 def joints_alone(fold):

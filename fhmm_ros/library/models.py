@@ -17,6 +17,7 @@ from fhmm_ros.library.errors import LibraryError
 import numpy as np
 
 RECOGNITION = 'recognition'    # the index record of the recognizer's calibration (core.engine)
+UNSCORED = 'unscored'          # in it: joints recognition leaves out (recognition_view)
 
 
 @dataclass(frozen=True, eq=False)
@@ -167,7 +168,7 @@ class Library:
                   for m in self.models]
         records = dict(self.records)
         dropped = [n for n in self.joint_names if n not in wanted]
-        records['marginal_of'] = dropped
+        records['marginal_of'] = list(self.records.get('marginal_of') or ()) + dropped
         calibration = dict(records.get(RECOGNITION) or {})
         alone = calibration.pop(WITHOUT_TILT, None)
         if alone is not None and all(is_tilt(n) for n in dropped):
@@ -179,6 +180,36 @@ class Library:
     def without_tilt(self):
         """Return the library scoring the joints alone: marginal(joints); itself without tilt."""
         return self.marginal(self.joints)
+
+    def recognition_view(self):
+        """
+        Return the library as recognition scores it: without its record's unscored joints.
+
+        A library whose recognition record lists joints under UNSCORED (chosen by LOPO:
+        joints that tell performers apart more than motions) is scored by its models' exact
+        marginal over the other channels; that record, calibrated on the marginal, is kept
+        whole (its joints-alone part included). Generation uses the library itself. Without
+        the list, or when those joints are already out: the library itself.
+        """
+        record = self.records.get(RECOGNITION) or {}
+        listed = record.get(UNSCORED) or ()
+        if not isinstance(listed, (list, tuple)) or not all(isinstance(n, str) for n in listed):
+            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
+                               f'expected a list of joint names, got {listed!r}')
+        gone = set(self.records.get('marginal_of') or ())
+        unknown = sorted(set(listed) - set(self.joint_names) - gone)
+        if unknown:
+            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
+                               f'the library has no joints {unknown}')
+        out = [n for n in self.joint_names if n in set(listed)]
+        if any(is_tilt(n) for n in out):
+            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
+                               f'lists tilt channels {out} (body_tilt:=off leaves them out)')
+        if not out:
+            return self
+        view = self.marginal([n for n in self.joint_names if n not in out])
+        return Library(view.models, path=self.path, attribution=self.attribution,
+                       records={**view.records, RECOGNITION: record})
 
     def for_channels(self, names):
         """

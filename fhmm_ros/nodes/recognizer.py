@@ -119,7 +119,8 @@ class Recognizer(Node):
         common.declare_qos(p, 'imu_qos', 'imu subscription (body_tilt:=imu)', 'best_effort',
                            100)
         self.params = p
-        self.full_library = load_library(p.get('models_dir') or None)
+        # the channels recognition scores: without the record's unscored joints, if any
+        self.full_library = load_library(p.get('models_dir') or None).recognition_view()
         tilt = p.get('body_tilt') if self.full_library.observes_tilt else 'on'
         self._tilt_pending = tilt == 'auto'       # decided by the first accepted message
         self.library = (self.full_library if tilt in ('on', 'imu')

@@ -109,7 +109,8 @@ def calibrate(out, data, s, cache, jobs):
                              states_per_s=s.get('states_per_s'),
                              recentre=_recentre(s), init=s.get('init') or 'random',
                              floor_relative=s.get('min_covar_relative'),
-                             speeds=s.get('speeds'), tilt=s.get('body_tilt'))
+                             speeds=s.get('speeds'), tilt=s.get('body_tilt'),
+                             unscored=rec.get('unscored'))
     window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,

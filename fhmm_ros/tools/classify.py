@@ -60,7 +60,7 @@ def main(argv=None):
     p.add_argument('--models', help='library folder (default: the library shipped inside)')
     args = p.parse_args(argv)
     try:
-        lib = load_library(args.models)
+        lib = load_library(args.models).recognition_view()
     except ValueError as exc:
         print(f'classify: error: {exc}', file=sys.stderr)
         return 1
