@@ -169,11 +169,13 @@ class Recognizer(Node):
         self.create_timer(min(0.1, p.get('gap_s') / 2), self._check_silence)
         self.create_timer(p.get('diagnostics_period_s'), self._publish_diagnostics)
         calibrated = 'calibrated' if record else 'no calibration record'
+        unscored = self.full_library.records.get('marginal_of') or ()
         self.get_logger().info(
             f'{len(self.library)} models ({", ".join(self.library.labels)}) at '
             f'{self.library.rate_hz:g} Hz from {self.library.path} ({calibrated}; observing '
             f'{self.library.features.describe()}, frames scored by '
-            f'{self.library.emission.describe()}); mode '
+            f'{self.library.emission.describe()}'
+            + (f'; not scoring {", ".join(unscored)}' if unscored else '') + '); mode '
             f'{p.get("mode")}, window {self.window_s:g} s'
             + (f' x {list(self.engine.window_scales)}' if len(self.engine.window_scales) > 1
                else '')
