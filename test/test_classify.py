@@ -7,6 +7,7 @@ from fhmm_ros.library import load_library
 from fhmm_ros.mocap import load_motion
 from fhmm_ros.mocap.bag import write_bag
 from fhmm_ros.tools import classify
+import numpy as np
 import pytest
 
 
@@ -37,8 +38,9 @@ def test_log_likelihoods_are_per_frame(hdm05_root, capsys):
     take = sample_takes(hdm05_root, 1)[0]
     classify.main([str(take)])
     row = json.loads(capsys.readouterr().out)
-    lib = load_library()
-    X = lib.observations(load_motion(take, tilt=lib.observes_tilt).positions)   # observed
+    lib = load_library().recognition_view()           # without the joints it leaves unscored
+    motion = load_motion(take, tilt=lib.observes_tilt)
+    X = lib.observations(np.asarray(motion.positions)[:, lib.columns(motion.joint_names)])
     expected = lib[row['label']].score(X) / len(X)    # frames scored by the library's emission
     assert row['log_likelihoods'][row['label']] == pytest.approx(expected)
 

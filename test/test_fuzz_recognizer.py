@@ -29,6 +29,7 @@ pytestmark = pytest.mark.ros
 
 LIB = load_library().without_tilt()   # the joints alone, as a robot streams them
 NAMES = tuple(LIB.joint_names)
+SCORED = tuple(LIB.recognition_view().joint_names)   # what the node needs and checks
 LOWER, UPPER = limits_for(load_robot(), NAMES)
 CLEAN = generate(LIB['squat1Reps'].model, LIB.rate_hz, NAMES, LOWER, UPPER).positions
 CLEAN_S = (len(CLEAN) - 1) / LIB.rate_hz
@@ -126,9 +127,9 @@ def expected_outcome(names, positions, sec_nsec, last, now_range):
         return 'length_mismatch'
     if len(set(names)) != len(names):
         return 'duplicate_names'
-    if not set(NAMES) <= set(names):
+    if not set(SCORED) <= set(names):
         return 'missing_joints'
-    y = np.array([positions[names.index(n)] for n in NAMES])
+    y = np.array([positions[names.index(n)] for n in SCORED])
     if not np.all(np.isfinite(y)):
         return 'non_finite'
     if np.any(np.abs(y) > MAX_ABS):
@@ -289,8 +290,8 @@ def test_a_burst_of_thousands_of_mixed_messages_keeps_the_node_bounded(ros):
         for k in range(n):
             y, names = list(CLEAN[k % len(CLEAN)]), list(NAMES)
             kind = rng.integers(4)
-            if kind == 1:
-                y[rng.integers(len(y))] = math.nan
+            if kind == 1:                          # a joint the node scores
+                y[NAMES.index(SCORED[rng.integers(len(SCORED))])] = math.nan
             elif kind == 2:                        # a new valid name list every time
                 order = rng.permutation(len(NAMES))
                 names = [NAMES[i] for i in order] + [f'extra_{k}']

@@ -230,7 +230,8 @@ def test_bad_messages_are_counted_by_reason_and_good_ones_still_recognised(recog
     bad = [
         ('length_mismatch', joint_state(names, good[0][:5], 0.5)),
         ('duplicate_names', joint_state(names[:-1] + names[:1], good[0], 0.5)),
-        ('missing_joints', joint_state(names[1:], good[0][1:], 0.5)),
+        # a joint the library scores (l_sho_pitch; the head is left unscored by the default)
+        ('missing_joints', joint_state(names[:2] + names[3:], np.delete(good[0], 2), 0.5)),
         ('non_finite', joint_state(names, np.where(np.arange(20) == 3, np.nan, good[0]), 0.5)),
         ('out_of_range', joint_state(names, good[0] + 1e6, 0.5)),
     ]

@@ -28,14 +28,57 @@ recognition:
   normaliser: none
   window_s: 0.5
   window_scales: [1.0, 3.0, 6.0]   # window mode scores 0.5, 1.5 and 3 s windows together (LOPO)
+  # joints recognition leaves out, scored by the models' exact marginal over the others
+  # (LOPO, session 16: they told performers apart more than motions); generation uses all
+  unscored: [head_pan, head_tilt, l_el, r_el, l_hip_yaw, r_hip_yaw]
   lopo:
-    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t 10 / none / window 0.5+1.5+3 s
-    # stage 7 (session 15): the window lengths again, for the tilt library. Eight candidates
-    # screened by the choice rule's terms (evaluate_lopo --screen); the whole protocol for the
-    # screen's choice, merged with stage 6's whole run of 1+1.5+3 s: every fold's inner folds
-    # pick 0.5+1.5+3 s. The figures below are that whole run's (every calibration chosen on the
-    # inner folds; streams carrying the tilt)
+    choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t 10, not scoring head_pan,head_tilt,l_el,l_hip_yaw,r_el,r_hip_yaw / none / window 0.5+1.5+3 s
+    # stage 8 (session 16): joints recognition leaves out (the models' exact marginal without
+    # them; training unchanged). Two rounds of the choice rule's terms (a screen on the cached
+    # fold libraries), then the whole protocol for the choice, merged with stage 7's whole run:
+    # every fold's inner folds pick it. The figures below are that whole run's (every
+    # calibration chosen on the inner folds; streams carrying the tilt)
     figures:
+      take_accuracy: 1.0
+      takes: 188
+      take_right: 188
+      worst_class: depositFloorR     # every class 100 %
+      window_accuracy: 0.9368
+      window_right: 1838
+      window_results: 1962
+      window_accuracy_thresholded: 0.9108
+      window_false_unknown: 0.0275
+      segment_accuracy: 0.8756
+      segments: 193
+      segment_take_accuracy: 0.9309
+      boundary_error_median_s: 0.2333
+      switching_segment_accuracy: 0.9602
+      switching_segments: 176
+      switching_segment_take_accuracy: 0.9894
+      switching_boundary_error_median_s: 0.0333
+      continuous_accuracy: 0.9164
+      continuous_accuracy_thresholded: 0.8965
+      continuous_segment_accuracy: 0.9222
+      continuous_segments: 180
+      continuous_boundary_error_median_s: 0.0333
+      false_unknown_takes: 0.0106
+      false_label_takes: 0.8032
+      false_label_window: 0.9159
+      continuous_false_unknown: 0.0245
+      continuous_false_label: 0.9292
+      by_fold: {bd: {takes: 62/62, window: 0.936}, bk: {takes: 65/65, window: 0.921}, dg: {takes: 61/61, window: 0.962}}
+      # the same fold libraries on streams without the tilt (scored by their marginal models)
+      joints_alone: {take_right: 188, window_accuracy: 0.9195}
+    stage_8_unscored:
+      first_round:     # candidates from session 15's look at the outer folds' errors
+        inner_sum: {none: 5.558, hip_yaw: 5.569, head: 5.586, head_pan: 5.604, elbows: 5.632, head+elbows: 5.676}
+        outer_window: {none: 0.913, hip_yaw: 0.911, head: 0.919, head_pan: 0.923, elbows: 0.934, head+elbows: 0.942}
+      second_round:    # head and elbows, and each other pair (or the tilt) as well
+        inner_sum: {hip_yaw: 5.710, hip_roll: 5.681, ank_pitch: 5.681, nothing: 5.676, ank_roll: 5.672, sho_roll: 5.660, hip_pitch: 5.653, knee: 5.602, tilt: 5.504, sho_pitch: 4.939}
+        outer_window: {hip_yaw: 0.937, hip_roll: 0.942, ank_pitch: 0.941, nothing: 0.942, ank_roll: 0.937, sho_roll: 0.926, hip_pitch: 0.940, knee: 0.925, tilt: 0.917, sho_pitch: 0.820}
+      command: 'evaluate_lopo --screen --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25+b4+uJOINT,... --windows 0.5+1.5+3, then evaluate_lopo --settings (the choice) --windows 0.5+1.5+3 --merge <stage 7 whole run>'
+    # the figures of stage 7's choice (every joint scored), shipped in session 15
+    before_unscored:
       take_accuracy: 1.0
       takes: 188
       take_right: 188

@@ -14,17 +14,17 @@ recognition:
     offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
       jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
       sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-    threshold: {segment: -21.461122790979626, window: -30.256306901289705, continuous: -44.529875107618224}
+    threshold: {segment: -12.315370187035589, window: -23.695605939109416, continuous: -34.15009952215273}
     lag_s: 0.375
-    continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01}
-    segment_switching: {switch: 0.01, scale: 0.03, entry: start, end_switch: null}
+    continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
+    segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -23.066156321167306, window: -37.91423097344605, continuous: -52.106565485077574}
+  threshold: {segment: -17.33235575690835, window: -30.70729348114781, continuous: -44.62265627758879}
   lag_s: 0.375
-  continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
-  segment_switching: {switch: 1.0e-05, scale: 0.03, entry: uniform, end_switch: 0.01}
+  continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: null}
+  segment_switching: {switch: 1.0e-05, scale: 0.1, entry: start, end_switch: 0.01}
   normaliser: none
   window_s: 0.5
   window_scales: [1.0, 3.0, 6.0]
@@ -34,10 +34,56 @@ recognition:
   train_arguments: [--model, hmm, --states, '20', --iterations, '100', --seed, '0', --topology, left-to-right,
     --min-covar, '0.03', --short-takes, skip, --velocity-span, '4', --velocity-weight, '0.2', --emission-dof,
     '10', --init, segments, --speeds, '0.8', '1.25', --body-tilt, '4']
+  unscored: [head_pan, head_tilt, l_el, l_hip_yaw, r_el, r_hip_yaw]
   lopo:
     choice: HMM-20 floor 0.03 + velocity 4x0.2, segments init, tempos x0.8/1.25, body tilt x4, Student-t
-      10 / none / window 0.5+1.5+3 s
+      10, not scoring head_pan,head_tilt,l_el,l_hip_yaw,r_el,r_hip_yaw / none / window 0.5+1.5+3 s
     figures:
+      take_accuracy: 1.0
+      takes: 188
+      take_right: 188
+      worst_class: depositFloorR
+      window_accuracy: 0.9368
+      window_right: 1838
+      window_results: 1962
+      window_accuracy_thresholded: 0.9108
+      window_false_unknown: 0.0275
+      segment_accuracy: 0.8756
+      segments: 193
+      segment_take_accuracy: 0.9309
+      boundary_error_median_s: 0.2333
+      switching_segment_accuracy: 0.9602
+      switching_segments: 176
+      switching_segment_take_accuracy: 0.9894
+      switching_boundary_error_median_s: 0.0333
+      continuous_accuracy: 0.9164
+      continuous_accuracy_thresholded: 0.8965
+      continuous_segment_accuracy: 0.9222
+      continuous_segments: 180
+      continuous_boundary_error_median_s: 0.0333
+      false_unknown_takes: 0.0106
+      false_label_takes: 0.8032
+      false_label_window: 0.9159
+      continuous_false_unknown: 0.0245
+      continuous_false_label: 0.9292
+      by_fold:
+        bd: {takes: 62/62, window: 0.936}
+        bk: {takes: 65/65, window: 0.921}
+        dg: {takes: 61/61, window: 0.962}
+      joints_alone: {take_right: 188, window_accuracy: 0.9195}
+    stage_8_unscored:
+      first_round:
+        inner_sum: {none: 5.558, hip_yaw: 5.569, head: 5.586, head_pan: 5.604, elbows: 5.632, head+elbows: 5.676}
+        outer_window: {none: 0.913, hip_yaw: 0.911, head: 0.919, head_pan: 0.923, elbows: 0.934, head+elbows: 0.942}
+      second_round:
+        inner_sum: {hip_yaw: 5.71, hip_roll: 5.681, ank_pitch: 5.681, nothing: 5.676, ank_roll: 5.672,
+          sho_roll: 5.66, hip_pitch: 5.653, knee: 5.602, tilt: 5.504, sho_pitch: 4.939}
+        outer_window: {hip_yaw: 0.937, hip_roll: 0.942, ank_pitch: 0.941, nothing: 0.942, ank_roll: 0.937,
+          sho_roll: 0.926, hip_pitch: 0.94, knee: 0.925, tilt: 0.917, sho_pitch: 0.82}
+      command: evaluate_lopo --screen --settings hmm:20@0.03+v4x0.2+t10+seg+x0.8,1.25+b4+uJOINT,... --windows
+        0.5+1.5+3, then evaluate_lopo --settings (the choice) --windows 0.5+1.5+3 --merge <stage 7 whole
+        run>
+    before_unscored:
       take_accuracy: 1.0
       takes: 188
       take_right: 188
