@@ -12,7 +12,9 @@ the same library (the continuous mode's target: <= 1.5x). Each library's cases a
 round-robin --repeat times: µs/frame is each case's fastest run (the least disturbed by other
 load on the machine), the last column the median over rounds of its time / window mode's time
 in the same round. --models LIB times another library
-(e.g. one with HMM-15 models) beside the default one. Prints µs per frame and the ratio.
+(e.g. one with HMM-15 models) beside the default one. Libraries are timed as the recognizer
+scores them (Library.recognition_view: without joints their record leaves unscored).
+Prints µs per frame and the ratio.
 Usage: python bench/engine_cost.py [--frames 1500] [--repeat 3] [--baseline 694d9ea]
 [--models DIR ...]
 """
@@ -95,7 +97,7 @@ def main(argv=None):
     print(f'{"default at baseline (baseline engine)":<40} {"window 2 s":<28} {base_us:9.1f} '
           f'{1.0:18.2f}x')
     for folder in [None] + list(args.models):
-        lib = load_library(folder)
+        lib = load_library(folder).recognition_view()    # the channels the recognizer scores
         X = stream(lib, args.frames)
         name = 'default' if folder is None else pathlib.Path(folder).name
         record = lib.records.get(current.RECORD) or {}
