@@ -117,10 +117,10 @@ class Demo:
             time.sleep(0.01)
         return condition()
 
-    def stream(self, motions, rate, speed):
-        """Publish the motions with stamp gaps; return [(label, first stamp, last stamp)]."""
+    def stream(self, motions, rate, speed, names):
+        """Publish the motions (columns: names) with stamp gaps; return [(label, first, last)]."""
         self.wait(lambda: self.pub.get_subscription_count() >= 2, 10.0)
-        names = list(self.window.library.joint_names)
+        names = list(names)
         schedule, first_ns = [], 1_000_000_000
         start_wall = time.monotonic()
         for label, X in motions:
@@ -188,7 +188,7 @@ def main(argv=None):
         print(f'streaming {len(motions)} generated motions ({sum(len(X) for _, X in motions)} '
               f'frames at {lib.rate_hz:g} Hz, {args.speed:g}x real time) into '
               f'{NAMESPACE}/joint_states ...')
-        schedule = demo.stream(motions, lib.rate_hz, args.speed)
+        schedule = demo.stream(motions, lib.rate_hz, args.speed, lib.joint_names)
         demo.wait(lambda: len(demo.segment_labels) >= len(motions), 5.0)
         print(f'\n{"motion streamed":<30} {"segment mode":<30} window mode (frames right)')
         right_total = count_total = 0
