@@ -418,13 +418,8 @@ def fold_library(takes, settings, cache, jobs=1):
         lib = train_models(takes, dataclasses.replace(settings, emission_dof=None,
                                                       unscored=None), folder, jobs=jobs)
         stamp.write_text(code + '\n', encoding='utf-8')
-    lib = lib.scored_by(settings.emission)
-    if settings.unscored is None:
-        return lib
-    missing = sorted(set(settings.unscored) - set(lib.joints))
-    if missing:
-        raise ValueError(f'{settings.name}: the library has no joints {missing}')
-    return lib.marginal([n for n in lib.joint_names if n not in settings.unscored])
+    return lib.scored_by(settings.emission).without_joints(settings.unscored or (),
+                                                           f'{settings.name}: unscored')
 
 
 def scored_takes(lib, takes):

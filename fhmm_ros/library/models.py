@@ -196,20 +196,33 @@ class Library:
         if not isinstance(listed, (list, tuple)) or not all(isinstance(n, str) for n in listed):
             raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
                                f'expected a list of joint names, got {listed!r}')
-        gone = set(self.records.get('marginal_of') or ())
-        unknown = sorted(set(listed) - set(self.joint_names) - gone)
-        if unknown:
-            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
-                               f'the library has no joints {unknown}')
-        out = [n for n in self.joint_names if n in set(listed)]
-        if any(is_tilt(n) for n in out):
-            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
-                               f'lists tilt channels {out} (body_tilt:=off leaves them out)')
-        if not out:
+        gone = set(self.records.get('marginal_of') or ())     # already left out: a view
+        view = self.without_joints([n for n in listed if n not in gone],
+                                   f'{RECOGNITION}.{UNSCORED}')
+        if view is self:
             return self
-        view = self.marginal([n for n in self.joint_names if n not in out])
         return Library(view.models, path=self.path, attribution=self.attribution,
                        records={**view.records, RECOGNITION: record})
+
+    def without_joints(self, names, field='joints'):
+        """
+        Return the library scoring its models' exact marginal without the joints `names`.
+
+        Itself when names is empty; LibraryError (naming `field`) for names it does not have
+        or for tilt channels (body_tilt:=off leaves those out).
+        """
+        names = set(names)
+        unknown = sorted(names - set(self.joint_names))
+        if unknown:
+            raise LibraryError(self.path or '<library>', field,
+                               f'the library has no joints {unknown}')
+        tilted = [n for n in self.joint_names if n in names and is_tilt(n)]
+        if tilted:
+            raise LibraryError(self.path or '<library>', field,
+                               f'lists tilt channels {tilted} (body_tilt:=off leaves them out)')
+        if not names:
+            return self
+        return self.marginal([n for n in self.joint_names if n not in names])
 
     def for_channels(self, names):
         """
