@@ -423,6 +423,13 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     assert report['choice'] in summary and 'nested' in summary
     text = lopo.markdown(report)
     assert '(chosen)' in text and 'Nested picks' in text
+    # segment mode ranked by its own inner figure: the sums of the results' inner_switching
+    seg = lopo.segment_choice(report)
+    for key in seg['sums']:
+        assert seg['sums'][key] == pytest.approx(sum(
+            f['results'][key]['inner_switching'] for f in report['folds'].values()))
+    assert seg['sums'][seg['choice']] == max(seg['sums'].values())
+    assert 'Segment mode ranked by its own inner figure' in text
     chosen = tiny[[s.name in report['choice'] for s in tiny].index(True)]
     lib = lopo.train_models(takes, chosen, tmp_path / 'all')
     record = lopo.write_calibration(lib.path, takes, chosen, window_s=1.0, cache=cache,
@@ -483,6 +490,32 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')
     with pytest.raises(ValueError, match='labels'):
         lopo.write_calibration(others.path, takes, chosen, window_s=1.0, cache=cache)
+
+
+def test_segment_modes_own_pick_ranks_by_the_inner_switching_figure(monkeypatch):
+    """Each fold picks by its inner_switching; the pooled figures are of those picks."""
+    def result(inner_switching, right):
+        segments = [{'right': i < right, 'take_right': i < right} for i in range(4)]
+        return {'inner_switching': inner_switching, 'switching': segments}
+
+    report = {'folds': {'a': {'results': {'x': result(1.9, 4), 'y': result(1.8, 1)}},
+                        'b': {'results': {'x': result(1.7, 2), 'y': result(1.85, 3)}}}}
+    seen = []
+
+    def fake_summary(results):
+        seen.append(results)
+        right = sum(s['right'] for r in results for s in r['switching'])
+        return {'switching_segment_accuracy': right / 8, 'switching_segments': 8,
+                'switching_segment_take_accuracy': right / 8}
+
+    monkeypatch.setattr(lopo, 'summary', fake_summary)    # the pooling has its own tests
+    seg = lopo.segment_choice(report)
+    assert seg['sums'] == pytest.approx({'x': 3.6, 'y': 3.65})
+    assert seg['choice'] == 'y' and seg['nested'] == {'a': 'x', 'b': 'y'}
+    assert seen == [[report['folds']['a']['results']['x'], report['folds']['b']['results']['y']]]
+    assert seg['figures']['switching_segment_accuracy'] == 7 / 8
+    del report['folds']['b']['results']['y']['inner_switching']      # an older report
+    assert lopo.segment_choice(report) is None
 
 
 def test_a_label_map_is_kept_only_where_it_beats_the_argmax_across_folds():

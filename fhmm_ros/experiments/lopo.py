@@ -1289,6 +1289,33 @@ def summaries(report):
     return out
 
 
+def segment_choice(report):
+    """
+    Return segment mode's own pick: the candidates ranked by the inner switching figure.
+
+    The choice rule ranks candidates by whole takes and window results; segment mode's
+    switching boundaries have their own inner figure (segment plus take accuracy of the
+    inner folds' best switching parameters, `inner_switching`). This is what ranking by it
+    would pick: {'sums': {key: summed over the outer folds}, 'choice': the best key,
+    'nested': each fold's pick by its own inner figure, 'figures': the pooled held-out
+    switching segment figures of the nested picks}; None if a result lacks the figure.
+    """
+    folds = report['folds'].values()
+    if not all('inner_switching' in r for f in folds for r in f['results'].values()):
+        return None
+    sums = {}
+    for f in folds:
+        for k, r in f['results'].items():
+            sums[k] = sums.get(k, 0.0) + r['inner_switching']
+    nested = {p: max(f['results'], key=lambda k: f['results'][k]['inner_switching'])
+              for p, f in report['folds'].items()}
+    pooled = summary([f['results'][nested[p]] for p, f in report['folds'].items()])
+    return {'sums': sums, 'choice': max(sums, key=sums.get), 'nested': nested,
+            'figures': {k: pooled[k] for k in ('switching_segment_accuracy',
+                                               'switching_segments',
+                                               'switching_segment_take_accuracy')}}
+
+
 def markdown(report):
     """Render the report's figures as Markdown tables."""
     s = summaries(report)
@@ -1352,4 +1379,14 @@ def markdown(report):
         lines.append(f'Continuous unknown (nested): false unknown '
                      f"{pct(v['continuous_false_unknown'])} of library results, false label "
                      f"{pct(v['continuous_false_label'])} of results on a left-out class.")
+    seg = segment_choice(report)
+    if seg is not None and len(seg['sums']) > 1:
+        v = seg['figures']
+        lines += ['', 'Segment mode ranked by its own inner figure (switching boundaries: '
+                  'segment + take accuracy, summed over the outer folds): ' + '; '.join(
+                      f'{k}{" (its pick)" if k == seg["choice"] else ""}: {x:.3f}'
+                      for k, x in sorted(seg['sums'].items(), key=lambda kv: -kv[1]))
+                  + '. Each fold picking so: switching segments '
+                  f"{pct(v['switching_segment_accuracy'])} of {v['switching_segments']} "
+                  f"({pct(v['switching_segment_take_accuracy'])} of takes)."]
     return '\n'.join(lines) + '\n'
