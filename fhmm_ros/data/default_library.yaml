@@ -69,6 +69,9 @@ recognition:
       by_fold: {bd: {takes: 62/62, window: 0.936}, bk: {takes: 65/65, window: 0.921}, dg: {takes: 61/61, window: 0.962}}
       # the same fold libraries on streams without the tilt (scored by their marginal models)
       joints_alone: {take_right: 188, window_accuracy: 0.9195}
+    # session 17: three more rounds (hip roll, then ankle roll, then shoulder roll) gained a
+    # little on the inner folds (seed 1 agreed) and lost on the held-out performers (93.6,
+    # 93.2, 92.1 %); not adopted, a call that looked at them (docs/results.md, session 17)
     stage_8_unscored:
       first_round:     # candidates from session 15's look at the outer folds' errors
         inner_sum: {none: 5.558, hip_yaw: 5.569, head: 5.586, head_pan: 5.604, elbows: 5.632, head+elbows: 5.676}
