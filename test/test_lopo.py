@@ -508,7 +508,7 @@ def test_segment_modes_own_pick_ranks_by_the_inner_switching_figure(monkeypatch)
         return {'switching_segment_accuracy': right / 8, 'switching_segments': 8,
                 'switching_segment_take_accuracy': right / 8}
 
-    monkeypatch.setattr(lopo, 'summary', fake_summary)    # the pooling has its own tests
+    monkeypatch.setattr(lopo, 'switching_summary', fake_summary)   # pooling: own tests
     seg = lopo.segment_choice(report)
     assert seg['sums'] == pytest.approx({'x': 3.6, 'y': 3.65})
     assert seg['choice'] == 'y' and seg['nested'] == {'a': 'x', 'b': 'y'}

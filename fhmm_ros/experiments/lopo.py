@@ -1309,11 +1309,9 @@ def segment_choice(report):
             sums[k] = sums.get(k, 0.0) + r['inner_switching']
     nested = {p: max(f['results'], key=lambda k: f['results'][k]['inner_switching'])
               for p, f in report['folds'].items()}
-    pooled = summary([f['results'][nested[p]] for p, f in report['folds'].items()])
+    pooled = switching_summary([f['results'][nested[p]] for p, f in report['folds'].items()])
     return {'sums': sums, 'choice': max(sums, key=sums.get), 'nested': nested,
-            'figures': {k: pooled[k] for k in ('switching_segment_accuracy',
-                                               'switching_segments',
-                                               'switching_segment_take_accuracy')}}
+            'figures': pooled}
 
 
 def markdown(report):
