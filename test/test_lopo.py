@@ -309,6 +309,18 @@ def test_the_switching_grid_picks_the_same_on_two_processes_as_on_one(fold):
                                                    -math.inf, 1.0, 0, boundaries='switching',
                                                    **picked))
     assert value == figures['segment_accuracy'] + figures['take_accuracy']   # the pick's own
+    # the shortest segment a cut may close, chosen after the filter the same way
+    chosen, best = lopo.choose_min_segment(folds, zero, picked, 1.0, grid=(0.0, 0.6, 5.0))
+    assert {k: v for k, v in chosen.items() if k != 'min_segment_s'} == picked
+    values = {}
+    for shortest in (0.0, 0.6, 5.0):
+        f = lopo.segment_figures(lopo.run_stream(
+            lib, folds[0]['takes'], 'segment', zero, -math.inf, 1.0, 0,
+            boundaries='switching', **picked, min_segment_s=shortest))
+        values[shortest] = f['segment_accuracy'] + f['take_accuracy']
+    assert values[0.0] == value and best == max(values.values())
+    assert chosen['min_segment_s'] == min(k for k, v in values.items() if v == best)
+    assert values[5.0] < values[0.0]       # 5 s swallows whole takes
 
 
 @pytest.mark.slow
@@ -451,7 +463,10 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     assert cont.threshold == record['threshold']['continuous'] > -math.inf
     cut = StreamRecognizer(back, mode='segment', boundaries='switching')
     assert cut.continuous == record['segment_switching'] and set(
-        record['segment_switching']) == {'switch', 'scale', 'entry', 'end_switch'}
+        record['segment_switching']) == {'switch', 'scale', 'entry', 'end_switch',
+                                         'min_segment_s'}
+    assert cut.min_segment_s == record['segment_switching']['min_segment_s'] in (
+        lopo.MIN_SEGMENT_GRID)
     for p, f in report['folds'].items():
         r = f['results'][f['nested_choice']]
         seg = r['segment_switching']
@@ -461,7 +476,9 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
         assert r['continuous']['results'] == r['window']['results']   # the same schedule
         assert r['continuous_parameters']['switch'] in lopo.CONTINUOUS_GRID['switch']
         assert r['continuous_parameters']['end_switch'] in lopo.CONTINUOUS_GRID['end_switch']
-        assert r['segment_switching_parameters'] in list(lopo.grid_points())
+        filter_part = dict(r['segment_switching_parameters'])
+        assert filter_part.pop('min_segment_s') in lopo.MIN_SEGMENT_GRID
+        assert filter_part in list(lopo.grid_points())
         assert r['window_map'] is None and 'window_unmapped' not in r   # no label map asked
         assert 0.0 <= r['inner_switching'] <= 2.0 and set(r['inner']) == {
             'take_accuracy', 'window_accuracy'}          # the choice rule's figures only

@@ -282,6 +282,40 @@ def test_switching_boundaries_cut_where_the_switching_filter_changes_label(lib):
         k += c.frames
 
 
+def test_a_switching_cut_that_would_close_a_segment_under_min_segment_s_is_not_made(lib):
+    rng = np.random.default_rng(17)
+    X = np.concatenate([wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)])
+    options = {'mode': 'segment', 'min_duration_s': 0.0, 'boundaries': 'switching',
+               'switch': 1e-3, 'scale': 0.1}
+
+    def segments(engine):
+        closed = [r for k, y in enumerate(X) if (r := engine.push(1.0 + k / RATE, y))]
+        return closed + [engine.end_segment()]
+
+    free = segments(StreamRecognizer(lib, **options))
+    assert [c.label for c in free] == ['slow', 'fast', 'slow']
+    # the first cut (near frame 60) would close a segment shorter than 2.5 s: the segment
+    # goes on through 'fast', and the next change cuts it, at the same place as before
+    shortest = StreamRecognizer(lib, min_segment_s=2.5, **options)
+    assert shortest.min_segment == int(np.ceil(2.5 * RATE))
+    merged = segments(shortest)
+    assert len(merged) == 2 and sum(c.frames for c in merged) == len(X)
+    assert merged[0].frames == free[0].frames + free[1].frames
+    head = X[:merged[0].frames]          # scored whole, from the start states
+    np.testing.assert_allclose(merged[0].log_likelihoods,
+                               [m.model.score(head) / len(head) for m in lib], rtol=1e-9)
+    assert merged[1].label == 'slow'
+    # the library's segment record gives it; an explicit value wins; a bad one is refused
+    cal = Library(list(lib), records={'recognition': {'segment_switching': {
+        'switch': 1e-3, 'scale': 0.1, 'min_segment_s': 2.5}}})
+    assert StreamRecognizer(cal, mode='segment', boundaries='switching').min_segment_s == 2.5
+    assert StreamRecognizer(cal, mode='segment', boundaries='switching',
+                            min_segment_s=0.5).min_segment_s == 0.5
+    for bad in (-1.0, float('nan')):
+        with pytest.raises(ValueError, match='min_segment_s'):
+            StreamRecognizer(lib, min_segment_s=bad, **options)
+
+
 def test_switching_boundaries_take_the_librarys_segment_record_else_its_continuous_one(lib):
     both = {'continuous': {'switch': 1e-4, 'scale': 0.01, 'entry': 'uniform'},
             'segment_switching': {'switch': 1e-2, 'scale': 0.1, 'entry': 'start'}}

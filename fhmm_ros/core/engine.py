@@ -29,7 +29,10 @@ else its continuous ones. end_switch (None: off) is the switch hazard at a model
 states, those its training takes ended in (provenance 'end_states', core/durations.py;
 without them, where its transitions end: a left-to-right chain's last state, any state of
 another chain; durations.stored_or_final_end_weights), switch the hazard elsewhere
-(core/continuous.py): a motion is not cut before its model has played it.
+(core/continuous.py): a motion is not cut before its model has played it. min_segment_s
+(the record's, else 0): a label change that would close a segment shorter than that does not
+cut; the segment goes on and is scored whole (a short piece of a motion read as another one
+is not published on its own). Segments under min_duration_s are dropped either way.
 
 Label map: in window mode, a library whose calibration holds a 'window_map' (a
 core.label_map.LabelMap over its labels, fitted on LOPO held-out windows) labels each window
@@ -194,13 +197,14 @@ class StreamRecognizer:
     scores those plus the offsets; winner is the argmax of the posterior. A closed segment
     holds the same means over its frames, its mean posterior, and as winner the label it was
     cut for. switch, scale, entry, end_switch: None takes the library's (continuous_settings);
-    a record without end_switch has none (the same hazard in every state).
+    a record without end_switch has none (the same hazard in every state). min_segment_s
+    (switching boundaries): None takes the library's segment_switching record's, else 0.
     """
 
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
                  min_duration_s=0.5, threshold=None, offsets=None, boundaries='gap',
                  hold_s=0.3, lag_s=None, switch=None, scale=None, entry=None,
-                 window_scales=None, end_switch=None, label_map=None):
+                 window_scales=None, end_switch=None, label_map=None, min_segment_s=None):
         if mode not in MODES:
             raise ValueError(f'mode must be one of {MODES}, got {mode!r}')
         if boundaries not in BOUNDARIES:
@@ -251,11 +255,11 @@ class StreamRecognizer:
         self._labeller = self._switcher = None
         self._continuous = None
         given = {'switch': switch, 'scale': scale, 'entry': entry,
-                 'end_switch': end_switch}
+                 'end_switch': end_switch, 'min_segment_s': min_segment_s}
         if mode == 'continuous' or self.boundaries == 'switching':
             key = 'continuous' if mode == 'continuous' else 'segment_switching'
-            self.continuous = {k: (v if given[k] is None else given[k])
-                               for k, v in continuous_settings(library, key).items()}
+            self.continuous = {**continuous_settings(library, key),
+                               **{k: v for k, v in given.items() if v is not None}}
             self.scale = float(self.continuous['scale'])
             if not self.scale > 0:
                 raise ValueError(f'scale must be positive, got {self.scale!r}')
@@ -273,6 +277,11 @@ class StreamRecognizer:
         if self.boundaries == 'switching':
             self._switcher = switching
             self.delay = max(1, int(round(BACKDATE_S * self.rate)))
+            shortest = float(self.continuous.get('min_segment_s') or 0.0)
+            if not (math.isfinite(shortest) and shortest >= 0):
+                raise ValueError(f'min_segment_s must be >= 0, got {shortest!r}')
+            self.min_segment_s = shortest
+            self.min_segment = int(math.ceil(shortest * self.rate - 1e-9))
         self._auto = self.boundaries in ('labels', 'switching')
         if self.boundaries == 'labels':
             self._labeller = MultiWindowScorer(models, windows, n_filters=n_filters,
@@ -465,7 +474,9 @@ class StreamRecognizer:
         elif label != self._current_label:
             if self._cut is None:
                 begun = int(round(self._switcher.run_start(label)))
-                self._cut = min(max(begun, self._fed, self._first + 1), self._k)
+                cut = min(max(begun, self._fed, self._first + 1), self._k)
+                if cut - self._first >= self.min_segment:   # else the segment goes on
+                    self._cut = cut
             self._current_label = label
 
     def _window_label_frame(self, frame, densities):

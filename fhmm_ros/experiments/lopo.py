@@ -58,6 +58,10 @@ LIVE_MODES = ('window', 'continuous')   # modes publishing a result every publis
 # at a model's end states (None: the same everywhere; core/continuous.py).
 CONTINUOUS_GRID = {'switch': (1e-2, 1e-3, 1e-4, 1e-5), 'scale': (0.1, 0.03, 0.01),
                    'entry': ('start', 'uniform'), 'end_switch': (None, 1e-2, 1e-3)}
+# Segment mode's switching boundaries: the shortest segment a label change may close
+# (seconds; shorter ones go on and are scored whole), chosen on the inner folds after the
+# filter. 0 first: ties keep cutting wherever the label changes.
+MIN_SEGMENT_GRID = (0.0, 0.4, 0.6, 0.8)
 # Window mode's label map (core/label_map.py): its weight penalties, one chosen per
 # calibration by fitting on all but one held-out fold and scoring the fold left out.
 MAP_PENALTIES = (0.01, 0.03, 0.1, 0.3)
@@ -644,8 +648,9 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     'window_map_figures': its penalty and cross-fitted accuracy, or None without label_map;
     'window_accuracy': the folds' mean share of window results right by the argmax of the
     scores, 'crossfit_accuracy': take accuracy of each fold with offsets fitted on the other
-    folds, ...}. The window threshold is the quantile of the window winners' calibrated
-    scores (the map's winners when it is kept).
+    folds, 'segment_switching': segment mode's switching filter (choose_switching) with its
+    min_segment_s (choose_min_segment), ...}. The window threshold is the quantile of the
+    window winners' calibrated scores (the map's winners when it is kept).
     """
     scores = np.concatenate([f['scores'] for f in folds])
     truth = np.concatenate([f['truth'] for f in folds])
@@ -676,6 +681,7 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
                                             for g in figures]))
     continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed, jobs=jobs)
     switching, switching_value = choose_switching(folds, offsets, window_s, seed, jobs=jobs)
+    switching, switching_value = choose_min_segment(folds, offsets, switching, window_s, seed)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'window_map': kept, 'window_map_figures': window_map and {
                 k: v for k, v in window_map.items() if k != 'map'},
@@ -798,6 +804,27 @@ def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None, jobs=1):
     best, best_value = None, -1.0
     for i, params in enumerate(points):
         value = float(np.mean([values[i, j] for j in range(len(folds))]))
+        if value > best_value:
+            best, best_value = params, value
+    return best, best_value
+
+
+def choose_min_segment(folds, offsets, switching, window_s=2.0, seed=0,
+                       grid=MIN_SEGMENT_GRID):
+    """
+    Pick the switching boundaries' min_segment_s for the chosen filter on the held-out folds.
+
+    Returns (switching with 'min_segment_s', its value): the best mean over the folds of
+    segment accuracy plus take accuracy, as choose_switching ranks; ties keep the first.
+    """
+    best, best_value = None, -1.0
+    for shortest in grid:
+        params = {**switching, 'min_segment_s': float(shortest)}
+        value = float(np.mean([sum(segment_figures(run_stream(
+            f['lib'], f['takes'], 'segment', offsets, -math.inf, window_s, seed,
+            boundaries='switching', **params))[k] for k in ('segment_accuracy',
+                                                            'take_accuracy'))
+            for f in folds]))
         if value > best_value:
             best, best_value = params, value
     return best, best_value
@@ -1181,8 +1208,10 @@ def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
 def describe_switching(params):
     """Return a switching filter's parameters as text (end_switch when it is set)."""
     text = f'switch {params["switch"]:g}, scale {params["scale"]:g}, entry {params["entry"]}'
-    return text + (f', end switch {params["end_switch"]:g}'
-                   if params.get('end_switch') is not None else '')
+    return (text + (f', end switch {params["end_switch"]:g}'
+                    if params.get('end_switch') is not None else '')
+            + (f', segments from {params["min_segment_s"]:g} s'
+               if params.get('min_segment_s') else ''))
 
 
 def summary(results):
