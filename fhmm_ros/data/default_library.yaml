@@ -52,8 +52,10 @@ recognition:
       segments: 193
       segment_take_accuracy: 0.9309
       boundary_error_median_s: 0.2333
-      switching_segment_accuracy: 0.9602
-      switching_segments: 176
+      # session 18: segment mode's switching boundaries also choose min_segment_s on the
+      # inner folds (bd 0.6 s, bk and dg 0); the whole run gave every other figure unchanged
+      switching_segment_accuracy: 0.9657
+      switching_segments: 175
       switching_segment_take_accuracy: 0.9894
       switching_boundary_error_median_s: 0.0333
       continuous_accuracy: 0.9164
@@ -72,10 +74,9 @@ recognition:
     # session 17: three more rounds (hip roll, then ankle roll, then shoulder roll) gained a
     # little on the inner folds (seed 1 agreed) and lost on the held-out performers (93.6,
     # 93.2, 92.1 %); not adopted, a call that looked at them (docs/results.md, session 17)
-    # session 18: window labels with continuous mode's filter added, variances x 0.25-3 at
-    # scoring time, and segments under 0.6-1.6 s not cut off: none beat the inner folds'
-    # seed spread (0.007) at both seeds or helped the held-out performers under the rule;
-    # not adopted (docs/results.md, session 18)
+    # session 18: window labels with continuous mode's filter added (inner folds gained, the
+    # held-out performers did not) and variances x 0.25-3 at scoring time (inner folds flat):
+    # not adopted; segments under min_segment_s not cut off: adopted (docs/results.md)
     stage_8_unscored:
       first_round:     # candidates from session 15's look at the outer folds' errors
         inner_sum: {none: 5.558, hip_yaw: 5.569, head: 5.586, head_pan: 5.604, elbows: 5.632, head+elbows: 5.676}
