@@ -75,8 +75,9 @@ recognition:
     # little on the inner folds (seed 1 agreed) and lost on the held-out performers (93.6,
     # 93.2, 92.1 %); not adopted, a call that looked at them (docs/results.md, session 17)
     # session 18: window labels with continuous mode's filter added (inner folds gained, the
-    # held-out performers did not) and variances x 0.25-3 at scoring time (inner folds flat):
-    # not adopted; segments under min_segment_s not cut off: adopted (docs/results.md)
+    # held-out performers did not), variances x 0.25-3 at scoring time (inner folds flat) and
+    # training copies at 0.9/1.1 and 0.8/1.2 times the motion (held-out -0.2 points): not
+    # adopted; segments under min_segment_s not cut off: adopted (docs/results.md)
     stage_8_unscored:
       first_round:     # candidates from session 15's look at the outer folds' errors
         inner_sum: {none: 5.558, hip_yaw: 5.569, head: 5.586, head_pan: 5.604, elbows: 5.632, head+elbows: 5.676}
