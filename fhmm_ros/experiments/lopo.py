@@ -681,7 +681,8 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
                                             for g in figures]))
     continuous, continuous_best = choose_continuous(folds, offsets, window_s, seed, jobs=jobs)
     switching, switching_value = choose_switching(folds, offsets, window_s, seed, jobs=jobs)
-    switching, switching_value = choose_min_segment(folds, offsets, switching, window_s, seed)
+    switching, switching_value = choose_min_segment(folds, offsets, switching, window_s, seed,
+                                                    value=switching_value)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'window_map': kept, 'window_map_figures': window_map and {
                 k: v for k, v in window_map.items() if k != 'map'},
@@ -810,23 +811,25 @@ def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None, jobs=1):
 
 
 def choose_min_segment(folds, offsets, switching, window_s=2.0, seed=0,
-                       grid=MIN_SEGMENT_GRID):
+                       grid=MIN_SEGMENT_GRID, value=None):
     """
     Pick the switching boundaries' min_segment_s for the chosen filter on the held-out folds.
 
     Returns (switching with 'min_segment_s', its value): the best mean over the folds of
-    segment accuracy plus take accuracy, as choose_switching ranks; ties keep the first.
+    segment accuracy plus take accuracy (grid_stream's figure, as choose_switching ranks);
+    ties keep the first. value: the filter's own figure if known (choose_switching's), which
+    is min_segment_s 0's, so that point is not streamed again.
     """
     best, best_value = None, -1.0
     for shortest in grid:
         params = {**switching, 'min_segment_s': float(shortest)}
-        value = float(np.mean([sum(segment_figures(run_stream(
-            f['lib'], f['takes'], 'segment', offsets, -math.inf, window_s, seed,
-            boundaries='switching', **params))[k] for k in ('segment_accuracy',
-                                                            'take_accuracy'))
-            for f in folds]))
-        if value > best_value:
-            best, best_value = params, value
+        if shortest == 0 and value is not None:
+            figure = float(value)
+        else:
+            figure = float(np.mean([grid_stream(f['lib'], f['takes'], 'switching', offsets,
+                                                window_s, seed, params) for f in folds]))
+        if figure > best_value:
+            best, best_value = params, figure
     return best, best_value
 
 
