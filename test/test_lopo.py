@@ -321,6 +321,20 @@ def test_the_switching_grid_picks_the_same_on_two_processes_as_on_one(fold):
     assert values[0.0] == value and best == max(values.values())
     assert chosen['min_segment_s'] == min(k for k, v in values.items() if v == best)
     assert values[5.0] < values[0.0]       # 5 s swallows whole takes
+    # merging a short segment with the next, chosen after that, the same way
+    grid = ((0.0, 0.0), (1.5, 8.0), (30.0, 1e6))
+    merged, top = lopo.choose_merge(folds, zero, chosen, 1.0, grid=grid, value=best)
+    assert {k: v for k, v in merged.items() if k not in ('merge_s', 'merge_nats')} == chosen
+    scored = {}
+    for merge_s, merge_nats in grid:
+        f = lopo.segment_figures(lopo.run_stream(
+            lib, folds[0]['takes'], 'segment', zero, -math.inf, 1.0, 0,
+            boundaries='switching', **chosen, merge_s=merge_s, merge_nats=merge_nats))
+        scored[merge_s, merge_nats] = f['segment_accuracy'] + f['take_accuracy']
+    assert scored[0.0, 0.0] == best and top == max(scored.values())
+    assert (merged['merge_s'], merged['merge_nats']) == next(
+        k for k in grid if scored[k] == top)
+    assert scored[30.0, 1e6] < scored[0.0, 0.0]     # everything merged: takes lost
 
 
 @pytest.mark.slow
@@ -464,7 +478,7 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     cut = StreamRecognizer(back, mode='segment', boundaries='switching')
     assert cut.continuous == record['segment_switching'] and set(
         record['segment_switching']) == {'switch', 'scale', 'entry', 'end_switch',
-                                         'min_segment_s'}
+                                         'min_segment_s', 'merge_s', 'merge_nats'}
     assert cut.min_segment_s == record['segment_switching']['min_segment_s'] in (
         lopo.MIN_SEGMENT_GRID)
     for p, f in report['folds'].items():
@@ -478,6 +492,7 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
         assert r['continuous_parameters']['end_switch'] in lopo.CONTINUOUS_GRID['end_switch']
         filter_part = dict(r['segment_switching_parameters'])
         assert filter_part.pop('min_segment_s') in lopo.MIN_SEGMENT_GRID
+        assert (filter_part.pop('merge_s'), filter_part.pop('merge_nats')) in lopo.MERGE_GRID
         assert filter_part in list(lopo.grid_points())
         assert r['window_map'] is None and 'window_unmapped' not in r   # no label map asked
         assert 0.0 <= r['inner_switching'] <= 2.0 and set(r['inner']) == {

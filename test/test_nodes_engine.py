@@ -316,6 +316,81 @@ def test_a_switching_cut_that_would_close_a_segment_under_min_segment_s_is_not_m
             StreamRecognizer(lib, min_segment_s=bad, **options)
 
 
+def _switching_segments(engine, X):
+    """Push X, then end the segment; return every closed segment in the order handed out."""
+    closed = feed(engine, X)
+    last = engine.end_segment()
+    while last is not None:
+        closed.append(last)
+        last = engine.pop_closed()
+    return closed
+
+
+def _total(segment):
+    return float(np.max(segment.scores)) * segment.frames
+
+
+def test_a_short_switching_segment_merges_with_the_next_when_one_model_explains_both(lib):
+    rng = np.random.default_rng(17)
+    X = np.concatenate([wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)])
+    options = {'mode': 'segment', 'min_duration_s': 0.0, 'boundaries': 'switching',
+               'switch': 1e-3, 'scale': 0.1}
+    free = _switching_segments(StreamRecognizer(lib, **options), X)
+    assert [c.label for c in free] == ['slow', 'fast', 'slow']
+    first, second = free[0], free[1]
+    both = X[:first.frames + second.frames]
+    merged_total = max(m.model.score(both) for m in lib)
+    need = (_total(first) + _total(second) - merged_total) / first.frames   # the oracle
+    assert need > 0                       # two models explain two motions better than one
+    short = {'merge_s': (first.frames + 0.5) / RATE, **options}   # only the first is short
+    assert second.frames >= first.frames + 1 and free[2].frames < first.frames
+    kept = _switching_segments(StreamRecognizer(lib, merge_nats=need * 0.99, **short), X)
+    assert len(kept) == 3                 # apart: the same segments, in order, none lost
+    for a, b in zip(kept, free):
+        assert (a.label, a.frames, a.start, a.stamp) == (b.label, b.frames, b.start, b.stamp)
+        np.testing.assert_allclose(a.log_likelihoods, b.log_likelihoods, rtol=1e-12)
+    joined = _switching_segments(StreamRecognizer(lib, merge_nats=need * 1.01, **short), X)
+    assert len(joined) == 2 and sum(c.frames for c in joined) == len(X)
+    assert joined[0].frames == len(both) and joined[0].start == first.start
+    assert joined[0].stamp == second.stamp
+    np.testing.assert_allclose(joined[0].log_likelihoods,       # scored whole, from the start
+                               [m.model.score(both) / len(both) for m in lib], rtol=1e-9)
+    assert (joined[1].label, joined[1].frames) == (free[2].label, free[2].frames)
+    # merge_s below the first segment's length: nothing is held, whatever merge_nats
+    long = _switching_segments(StreamRecognizer(lib, merge_s=first.frames / RATE - 0.1,
+                                                merge_nats=1e9, **options), X)
+    assert [(c.label, c.frames) for c in long] == [(c.label, c.frames) for c in free]
+
+
+def test_a_held_segment_comes_out_at_the_next_close_or_the_end_of_the_stream(lib):
+    rng = np.random.default_rng(17)
+    X = np.concatenate([wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)])
+    options = {'mode': 'segment', 'min_duration_s': 0.0, 'boundaries': 'switching',
+               'switch': 1e-3, 'scale': 0.1}
+    free = _switching_segments(StreamRecognizer(lib, **options), X)
+    engine = StreamRecognizer(lib, merge_s=10.0, merge_nats=0.0, **options)  # all are short
+    closed = feed(engine, X)
+    # the first is held until the second closes; they stay apart (nats 0): the first goes
+    # out and the second is held in its turn, until the stream ends
+    assert [(c.label, c.frames) for c in closed] == [(free[0].label, free[0].frames)]
+    assert engine.holding
+    out = [engine.end_stream()]                # the end of a stream holds nothing back
+    out.append(engine.pop_closed())
+    assert [(c.label, c.frames, c.start) for c in out] == [
+        (c.label, c.frames, c.start) for c in free[1:]]
+    assert engine.pop_closed() is None and not engine.holding
+    cal = Library(list(lib), records={'recognition': {'segment_switching': {
+        'switch': 1e-3, 'scale': 0.1, 'merge_s': 1.5, 'merge_nats': 8.0}}})
+    got = StreamRecognizer(cal, mode='segment', boundaries='switching')
+    assert (got.merge_s, got.merge_nats, got.merge_frames) == (1.5, 8.0, int(1.5 * RATE))
+    assert StreamRecognizer(cal, mode='segment', boundaries='switching',
+                            merge_s=0.0).merge_frames == 0
+    assert StreamRecognizer(cal, mode='segment').merge_frames == 0     # gap boundaries
+    for bad in ({'merge_s': -1.0}, {'merge_nats': float('nan')}, {'merge_s': float('inf')}):
+        with pytest.raises(ValueError, match='merge_s and merge_nats'):
+            StreamRecognizer(lib, **bad, **options)
+
+
 def test_switching_boundaries_take_the_librarys_segment_record_else_its_continuous_one(lib):
     both = {'continuous': {'switch': 1e-4, 'scale': 0.01, 'entry': 'uniform'},
             'segment_switching': {'switch': 1e-2, 'scale': 0.1, 'entry': 'start'}}

@@ -32,7 +32,14 @@ another chain; durations.stored_or_final_end_weights), switch the hazard elsewhe
 (core/continuous.py): a motion is not cut before its model has played it. min_segment_s
 (the record's, else 0): a label change that would close a segment shorter than that does not
 cut; the segment goes on and is scored whole (a short piece of a motion read as another one
-is not published on its own). Segments under min_duration_s are dropped either way.
+is not published on its own). merge_s and merge_nats (the record's, else 0: off): a
+segment shorter than merge_s is held back until the next one closes; if one model scoring
+both whole from its start states explains them within merge_nats per frame of the held one
+of the two models scoring them apart, they are published as one segment (a motion whose
+first part reads as another one stays whole; a short motion of its own, which no model of
+its neighbour explains, stays apart). A held segment comes out when the next one closes,
+one sample later than that one if they stay apart (pop_closed() hands out any segment still
+waiting). Segments under min_duration_s are dropped either way.
 
 Label map: in window mode, a library whose calibration holds a 'window_map' (a
 core.label_map.LabelMap over its labels, fitted on LOPO held-out windows) labels each window
@@ -197,14 +204,18 @@ class StreamRecognizer:
     scores those plus the offsets; winner is the argmax of the posterior. A closed segment
     holds the same means over its frames, its mean posterior, and as winner the label it was
     cut for. switch, scale, entry, end_switch: None takes the library's (continuous_settings);
-    a record without end_switch has none (the same hazard in every state). min_segment_s
-    (switching boundaries): None takes the library's segment_switching record's, else 0.
+    a record without end_switch has none (the same hazard in every state). min_segment_s,
+    merge_s and merge_nats (switching boundaries): None takes the library's
+    segment_switching record's, else 0. A closed segment that push() or end_segment() could
+    not return in the same call (two closed at once when a held segment stays apart) waits
+    for the next push(), or pop_closed().
     """
 
     def __init__(self, library, mode='window', window_s=2.0, n_filters=4, gap_s=0.5,
                  min_duration_s=0.5, threshold=None, offsets=None, boundaries='gap',
                  hold_s=0.3, lag_s=None, switch=None, scale=None, entry=None,
-                 window_scales=None, end_switch=None, label_map=None, min_segment_s=None):
+                 window_scales=None, end_switch=None, label_map=None, min_segment_s=None,
+                 merge_s=None, merge_nats=None):
         if mode not in MODES:
             raise ValueError(f'mode must be one of {MODES}, got {mode!r}')
         if boundaries not in BOUNDARIES:
@@ -255,7 +266,8 @@ class StreamRecognizer:
         self._labeller = self._switcher = None
         self._continuous = None
         given = {'switch': switch, 'scale': scale, 'entry': entry,
-                 'end_switch': end_switch, 'min_segment_s': min_segment_s}
+                 'end_switch': end_switch, 'min_segment_s': min_segment_s,
+                 'merge_s': merge_s, 'merge_nats': merge_nats}
         if mode == 'continuous' or self.boundaries == 'switching':
             key = 'continuous' if mode == 'continuous' else 'segment_switching'
             self.continuous = {**continuous_settings(library, key),
@@ -282,7 +294,19 @@ class StreamRecognizer:
                 raise ValueError(f'min_segment_s must be >= 0, got {shortest!r}')
             self.min_segment_s = shortest
             self.min_segment = int(math.ceil(shortest * self.rate - 1e-9))
+            self.merge_s = float(self.continuous.get('merge_s') or 0.0)
+            self.merge_nats = float(self.continuous.get('merge_nats') or 0.0)
+            if not (math.isfinite(self.merge_s) and self.merge_s >= 0 and
+                    math.isfinite(self.merge_nats) and self.merge_nats >= 0):
+                raise ValueError(f'merge_s and merge_nats must be >= 0, got {self.merge_s!r} '
+                                 f'and {self.merge_nats!r}')
+            self.merge_frames = int(math.ceil(self.merge_s * self.rate - 1e-9))
         self._auto = self.boundaries in ('labels', 'switching')
+        if self.boundaries != 'switching':
+            self.merge_s = self.merge_nats = 0.0
+            self.merge_frames = 0
+        self._segment_models, self._emission = models, emission   # a held segment's bank
+        self._outbox = collections.deque()    # closed segments not yet handed out
         if self.boundaries == 'labels':
             self._labeller = MultiWindowScorer(models, windows, n_filters=n_filters,
                                                emission=emission)
@@ -327,14 +351,32 @@ class StreamRecognizer:
             self._current_label = None            # the window label the segment stands for
             self._run_label, self._run_start = None, 0
             self._cut = None                      # a boundary waiting for the next push
+            # merging: the segment's fed frames while it is shorter than merge_s, and a
+            # held short segment [its Recognition, a bank scoring it and all frames fed
+            # since, that bank's log P and frames]
+            self._buffer = [] if self.merge_frames else None
+            self._held = None
 
     @property
     def min_frames(self):
         """Return the frames needed before a result counts (at least one)."""
         return max(1, int(math.ceil(self.min_duration_s * self.rate - 1e-9)))
 
+    @property
+    def holding(self):
+        """Tell whether a short segment is held back to be merged (switching boundaries)."""
+        return self._auto and self._held is not None
+
+    def pop_closed(self):
+        """Return the oldest closed segment not handed out yet, or None."""
+        return self._outbox.popleft() if self._outbox else None
+
     def end_segment(self):
-        """Close the current segment/window; return its Recognition if long enough."""
+        """
+        Close the current segment/window; return its Recognition if long enough.
+
+        A held segment is decided with it; if both come out, the second waits (pop_closed).
+        """
         if self._auto:
             while self._pending:
                 self._feed()
@@ -342,6 +384,9 @@ class StreamRecognizer:
             result = self._segment_result(self._k)
         else:
             result = self._result() if self._n >= self.min_frames else None
+        if self._auto:
+            self._closed(result, final=True)
+            result = self.pop_closed()
         self._open()
         return result
 
@@ -415,7 +460,7 @@ class StreamRecognizer:
             if self.mode == 'window':     # a window just restarts; its results went out live
                 closed = None
         elif self._auto and self._cut is not None:
-            closed = self._close_at(self._cut)
+            self._close_at(self._cut)
         y = np.asarray(y, dtype=float)
         if self._prev is None:
             self._t0, self._k = stamp, 0
@@ -423,6 +468,8 @@ class StreamRecognizer:
         self._prev = (stamp, y)
         if self._continuous is not None and self._cut is not None and closed is None:
             closed, self._cut = self._cut, None     # a label changed in this sample's frames
+        if closed is None and self._auto:
+            closed = self.pop_closed()
         return closed
 
     def _emit_until(self, stamp, y):
@@ -453,6 +500,13 @@ class StreamRecognizer:
         frame, densities = self._pending.popleft()
         self._log_p, self._n = self._bank.update(frame, densities)
         self._fed += 1
+        if self._buffer is not None:
+            self._buffer.append((frame, densities))
+            if len(self._buffer) >= self.merge_frames:    # too long to be held back
+                self._buffer = None
+        if self._held is not None:
+            held = self._held
+            held[2], held[3] = held[1].update(frame, densities)
 
     def _label_frame(self, frame):
         """Label one grid frame; note a boundary; keep the segment `delay` behind."""
@@ -497,12 +551,43 @@ class StreamRecognizer:
         """Close the segment before grid frame `cut`; the frames after it open the next."""
         while self._fed < cut:
             self._feed()
-        result = self._result() if self._n >= self.min_frames else None
+        self._closed(self._result() if self._n >= self.min_frames else None)
         self._bank.reset()
         self._log_p, self._n, self._first, self._cut = None, 0, cut, None
         while len(self._pending) > self.delay:
             self._feed()
-        return result
+
+    def _closed(self, result, final=False):
+        """
+        Hand out a closed segment (automatic boundaries), merging or holding it back.
+
+        A held segment is merged with this one or comes out before it; this one is held in
+        turn if it is shorter than merge_s (not at the end of a stream segment: final).
+        """
+        buffer, self._buffer = self._buffer, ([] if self.merge_frames else None)
+        held, self._held = self._held, None
+        if held is not None:
+            if result is not None and self._merges(held[0], result, held[2], held[3]):
+                self._outbox.append(decide(self.labels, held[2], held[3], self.threshold,
+                                           result.stamp, self.offsets, held[0].start))
+                return
+            self._outbox.append(held[0])
+        if result is None:
+            return
+        if buffer is not None and not final:
+            bank = BankScorer(self._segment_models, emission=self._emission)
+            log_p = n = None
+            for frame, densities in buffer:
+                log_p, n = bank.update(frame, densities)
+            self._held = [result, bank, log_p, n]
+        else:
+            self._outbox.append(result)
+
+    def _merges(self, first, second, log_p, frames):
+        """Tell whether one model explains two segments nearly as well as two models do."""
+        merged = float(np.max(np.asarray(log_p) / frames + self.offsets)) * frames
+        apart = sum(float(np.max(r.scores)) * r.frames for r in (first, second))
+        return merged >= apart - self.merge_nats * first.frames
 
     # -- continuous mode ---------------------------------------------------------------------
     def _continuous_frame(self, frame):

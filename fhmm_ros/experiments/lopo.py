@@ -62,6 +62,10 @@ CONTINUOUS_GRID = {'switch': (1e-2, 1e-3, 1e-4, 1e-5), 'scale': (0.1, 0.03, 0.01
 # (seconds; shorter ones go on and are scored whole), chosen on the inner folds after the
 # filter. 0 first: ties keep cutting wherever the label changes.
 MIN_SEGMENT_GRID = (0.0, 0.4, 0.6, 0.8)
+# Merging a short switching segment with the next (core/engine.py merge_s, merge_nats):
+# (seconds under which a segment is held, nats per frame of it that one model may lose
+# against two), chosen after min_segment_s. Off first: ties keep segments apart.
+MERGE_GRID = ((0.0, 0.0), (1.5, 4.0), (1.5, 8.0), (1.5, 12.0), (2.0, 4.0), (2.0, 8.0))
 # Window mode's label map (core/label_map.py): its weight penalties, one chosen per
 # calibration by fitting on all but one held-out fold and scoring the fold left out.
 MAP_PENALTIES = (0.01, 0.03, 0.1, 0.3)
@@ -538,9 +542,10 @@ def run_stream(lib, takes, mode, offsets, threshold=-math.inf, window_s=2.0, see
                     last_publish = stamp
             k += 1
     closed = engine.end_segment()
-    if closed is not None and mode != 'window':
+    while closed is not None and mode != 'window':
         segments.append((closed.start, closed.stamp + 1 / rate, closed.label,
                          closed.best_score))
+        closed = engine.pop_closed()
     return {'bounds': bounds, 'results': results, 'segments': segments, 'scores': vectors}
 
 
@@ -649,7 +654,8 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     'window_accuracy': the folds' mean share of window results right by the argmax of the
     scores, 'crossfit_accuracy': take accuracy of each fold with offsets fitted on the other
     folds, 'segment_switching': segment mode's switching filter (choose_switching) with its
-    min_segment_s (choose_min_segment), ...}. The window threshold is the quantile of the
+    min_segment_s (choose_min_segment), merge_s and merge_nats (choose_merge), ...}. The
+    window threshold is the quantile of the
     window winners' calibrated scores (the map's winners when it is kept).
     """
     scores = np.concatenate([f['scores'] for f in folds])
@@ -683,6 +689,8 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     switching, switching_value = choose_switching(folds, offsets, window_s, seed, jobs=jobs)
     switching, switching_value = choose_min_segment(folds, offsets, switching, window_s, seed,
                                                     value=switching_value)
+    switching, switching_value = choose_merge(folds, offsets, switching, window_s, seed,
+                                              value=switching_value)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
             'window_map': kept, 'window_map_figures': window_map and {
                 k: v for k, v in window_map.items() if k != 'map'},
@@ -824,6 +832,27 @@ def choose_min_segment(folds, offsets, switching, window_s=2.0, seed=0,
     for shortest in grid:
         params = {**switching, 'min_segment_s': float(shortest)}
         if shortest == 0 and value is not None:
+            figure = float(value)
+        else:
+            figure = float(np.mean([grid_stream(f['lib'], f['takes'], 'switching', offsets,
+                                                window_s, seed, params) for f in folds]))
+        if figure > best_value:
+            best, best_value = params, figure
+    return best, best_value
+
+
+def choose_merge(folds, offsets, switching, window_s=2.0, seed=0, grid=MERGE_GRID, value=None):
+    """
+    Pick the switching boundaries' merge_s and merge_nats for the chosen filter.
+
+    Returns (switching with 'merge_s' and 'merge_nats', its value): the best mean over the
+    folds of segment accuracy plus take accuracy, as choose_min_segment ranks; ties keep the
+    first (off). value: the figure without merging if known (choose_min_segment's).
+    """
+    best, best_value = None, -1.0
+    for merge_s, merge_nats in grid:
+        params = {**switching, 'merge_s': float(merge_s), 'merge_nats': float(merge_nats)}
+        if merge_s == 0 and value is not None:
             figure = float(value)
         else:
             figure = float(np.mean([grid_stream(f['lib'], f['takes'], 'switching', offsets,
@@ -1214,7 +1243,9 @@ def describe_switching(params):
     return (text + (f', end switch {params["end_switch"]:g}'
                     if params.get('end_switch') is not None else '')
             + (f', segments from {params["min_segment_s"]:g} s'
-               if params.get('min_segment_s') else ''))
+               if params.get('min_segment_s') else '')
+            + (f', merged under {params["merge_s"]:g} s within {params["merge_nats"]:g} nats'
+               if params.get('merge_s') else ''))
 
 
 def summary(results):

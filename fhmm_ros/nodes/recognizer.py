@@ -399,12 +399,17 @@ class Recognizer(Node):
         closed = self.engine.end_stream() if silence else self.engine.end_segment()
         self._last_publish = -math.inf
         if closed is not None and self.engine.mode != 'window':
-            self._segment_closed(closed, self._last_stamp_msg)
+            self._segment_closed(closed, self._segment_stamp(closed, self._last_stamp_msg))
+            more = self.engine.pop_closed()    # a held segment and the last one, apart
+            while more is not None:
+                self._segment_closed(more, self._segment_stamp(more, self._last_stamp_msg))
+                more = self.engine.pop_closed()
         return closed
 
     def _check_silence(self):
         try:
-            if self._last_rx is None or (self.engine.frames == 0 and not self.engine.pending):
+            if self._last_rx is None or (self.engine.frames == 0 and not self.engine.pending
+                                         and not self.engine.holding):
                 return
             if time.monotonic() - self._last_rx > self.engine.gap_s:
                 self._end_segment(silence=True)
