@@ -39,13 +39,15 @@ def test_default_library_carries_the_calibration_and_how_it_was_chosen():
     assert record['window_s'] == s['recognition']['window_s']
     assert record['window_scales'] == s['recognition'].get('window_scales', [1.0])
     assert set(record['segment_switching']) == {'switch', 'scale', 'entry', 'end_switch',
-                                                'min_segment_s'}
+                                                'min_segment_s', 'merge_s', 'merge_nats'}
     # segment mode with switching boundaries takes them all, its shortest cut segment too
     from fhmm_ros.core.engine import StreamRecognizer
     view = lib.recognition_view()
     cut = StreamRecognizer(view, mode='segment', boundaries='switching')
     assert cut.continuous == record['segment_switching']
     assert cut.min_segment_s == record['segment_switching']['min_segment_s']
+    assert (cut.merge_s, cut.merge_nats) == tuple(record['segment_switching'][k]
+                                                  for k in ('merge_s', 'merge_nats'))
     assert record['normaliser'] == s['recognition']['normaliser']
     assert set(record['offsets']) == set(lib.labels)
     assert set(record['threshold']) == {'window', 'segment', 'continuous'}

@@ -53,9 +53,10 @@ recognition:
       segment_take_accuracy: 0.9309
       boundary_error_median_s: 0.2333
       # session 18: segment mode's switching boundaries also choose min_segment_s on the
-      # inner folds (bd 0.6 s, bk and dg 0); the whole run gave every other figure unchanged
-      switching_segment_accuracy: 0.9657
-      switching_segments: 175
+      # inner folds (bd 0.6 s, bk and dg 0); session 19: and merge_s / merge_nats (bd 2 s
+      # within 4 nats, bk 1.5 s within 8, dg off); every other figure unchanged
+      switching_segment_accuracy: 0.9713
+      switching_segments: 174
       switching_segment_take_accuracy: 0.9894
       switching_boundary_error_median_s: 0.0333
       continuous_accuracy: 0.9164
@@ -78,6 +79,10 @@ recognition:
     # held-out performers did not), variances x 0.25-3 at scoring time (inner folds flat) and
     # training copies at 0.9/1.1 and 0.8/1.2 times the motion (held-out -0.2 points): not
     # adopted; segments under min_segment_s not cut off: adopted (docs/results.md)
+    # session 19: a short switching segment merged with the next when one model explains
+    # both (merge_s, merge_nats): adopted (inner sum +0.030 / +0.044 at seeds 0 / 1); window
+    # mode with a window from where the switching filter says the motion began: inner folds
+    # gained, the held-out performers did not; not adopted (docs/results.md, session 19)
     stage_8_unscored:
       first_round:     # candidates from session 15's look at the outer folds' errors
         inner_sum: {none: 5.558, hip_yaw: 5.569, head: 5.586, head_pan: 5.604, elbows: 5.632, head+elbows: 5.676}

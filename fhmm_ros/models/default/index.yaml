@@ -17,14 +17,16 @@ recognition:
     threshold: {segment: -12.315370187035589, window: -23.695605939109416, continuous: -34.15009952215273}
     lag_s: 0.375
     continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
-    segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01, min_segment_s: 0.0}
+    segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01, min_segment_s: 0.0,
+      merge_s: 1.5, merge_nats: 4.0}
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
   threshold: {segment: -17.33235575690835, window: -30.70729348114781, continuous: -44.62265627758879}
   lag_s: 0.375
   continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: null}
-  segment_switching: {switch: 1.0e-05, scale: 0.1, entry: start, end_switch: 0.01, min_segment_s: 0.6}
+  segment_switching: {switch: 1.0e-05, scale: 0.1, entry: start, end_switch: 0.01, min_segment_s: 0.6,
+    merge_s: 1.5, merge_nats: 8.0}
   normaliser: none
   window_s: 0.5
   window_scales: [1.0, 3.0, 6.0]
@@ -52,8 +54,8 @@ recognition:
       segments: 193
       segment_take_accuracy: 0.9309
       boundary_error_median_s: 0.2333
-      switching_segment_accuracy: 0.9657
-      switching_segments: 175
+      switching_segment_accuracy: 0.9713
+      switching_segments: 174
       switching_segment_take_accuracy: 0.9894
       switching_boundary_error_median_s: 0.0333
       continuous_accuracy: 0.9164
