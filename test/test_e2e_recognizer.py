@@ -269,11 +269,23 @@ def test_replay_into_installed_recognizer_in_both_modes(colcon_install, held_out
 @pytest.mark.parametrize('boundaries', ['labels', 'switching'])
 def test_a_continuous_bag_is_cut_exactly_as_the_engine_cuts_it(
         colcon_install, held_out, tmp_path, boundaries):
-    """mocap2bag's back-to-back bag into segment mode with automatic boundaries: node == engine."""
+    """
+    mocap2bag's back-to-back bag into segment mode with automatic boundaries: node == engine.
+
+    Switching boundaries run with a library record that merges short segments (merge_s,
+    merge_nats), so the node also hands out segments held back and the second of two closed
+    at once as the engine does.
+    """
+    import shutil
     from fhmm_ros.mocap import Motion
     from fhmm_ros.mocap.bag import write_bag
-    from fhmm_ros.core.engine import StreamRecognizer
+    from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, RECORD, StreamRecognizer
+    from fhmm_ros.library.storage import add_models
     lib_dir, _, records = held_out
+    if boundaries == 'switching':
+        lib_dir = shutil.copytree(lib_dir, tmp_path / 'merging')
+        add_models(lib_dir, [], records={RECORD: {'segment_switching': {
+            **CONTINUOUS_DEFAULTS, 'merge_s': 3.0, 'merge_nats': 8.0}}})
     names = load_robot().joint_names
     motions = [Motion(joint_names=names, positions=r['positions'], rate=30.0, label=r['label'])
                for r in sorted(records, key=lambda r: r['start'])]
@@ -282,14 +294,18 @@ def test_a_continuous_bag_is_cut_exactly_as_the_engine_cuts_it(
     lib = load_library(lib_dir)
     engine = StreamRecognizer(lib, mode='segment', window_s=1.0, gap_s=0.5,
                               boundaries=boundaries, threshold=THRESHOLD)
-    expected = []
+    expected, held = [], 0
     for k, y in enumerate(np.concatenate([m.positions for m in motions])):
         closed = engine.push(stored[0]['start_ns'] * 1e-9 + k / 30.0, y)
         if closed is not None:
             expected.append((closed.stamp, closed.label))
+        held += engine.holding
     closed = engine.end_segment()
-    expected.append((closed.stamp, closed.label))
+    while closed is not None:
+        expected.append((closed.stamp, closed.label))
+        closed = engine.pop_closed()
     assert len(expected) > len({r['label'] for r in records}) // 2, 'engine did not cut'
+    assert (held > 0) == (boundaries == 'switching'), 'a short segment was held (merging)'
     recorder = Recorder(['recognizer'])
     node = start(colcon_install, 'recognizer',
                  ['--ros-args', f'-p models_dir:={lib_dir}', '-p mode:=segment',
