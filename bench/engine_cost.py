@@ -14,9 +14,14 @@ load on the machine), the last column the median over rounds of its time / windo
 in the same round. --models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Libraries are timed as the recognizer
 scores them (Library.recognition_view: without joints their record leaves unscored).
+--hdm05 ROOT streams real takes instead of the random walk: one performer's (--performer)
+HDM05 takes back to back in the LOPO protocol's shuffled order, with the body tilt for the
+libraries that observe it, the first --frames of them. On such a stream the switching
+boundaries cut often and segment mode holds short segments back to merge them (its cost
+shows beside 'switching, no merge'), which a random walk rarely makes it do.
 Prints µs per frame and the ratio.
 Usage: python bench/engine_cost.py [--frames 1500] [--repeat 3] [--baseline 694d9ea]
-[--models DIR ...]
+[--models DIR ...] [--hdm05 ../shared/data/hdm05 [--performer bk]]
 """
 import argparse
 import importlib.util
@@ -55,6 +60,17 @@ def stream(lib, frames, seed=0):
     return np.cumsum(rng.normal(0, 0.02, (frames, len(lib.joint_names))), axis=0)
 
 
+def hdm05_stream(lib, root, performer, frames):
+    """Return a performer's takes back to back (LOPO order) in lib's columns, frames long."""
+    from fhmm_ros.experiments import lopo
+    takes = [t for t in lopo.load_takes(root, tilt=lib.observes_tilt) if t[2] == performer]
+    if not takes:
+        raise SystemExit(f'engine_cost: no takes of performer {performer!r} under {root}')
+    takes = lopo.scored_takes(lib, takes)
+    order = lopo.stream_order(len(takes), 0)
+    return np.concatenate([takes[i][3] for i in order])[:frames]
+
+
 def per_frame(make, X, rate, window):
     """Mean seconds per pushed frame (plus current() per frame in window mode)."""
     eng = make()
@@ -84,12 +100,23 @@ def main(argv=None):
     p.add_argument('--repeat', type=int, default=3, help='timed runs per case (the fastest kept)')
     p.add_argument('--baseline', default='694d9ea', help='git ref of the baseline engine')
     p.add_argument('--models', nargs='*', default=[], help='more library folders to time')
+    p.add_argument('--hdm05', type=pathlib.Path, default=None,
+                   help='stream HDM05 takes from this folder instead of a random walk')
+    p.add_argument('--performer', default='bk', help='--hdm05: whose takes (default bk)')
     args = p.parse_args(argv)
+
+    def make_stream(lib):
+        if args.hdm05 is None:
+            return stream(lib, args.frames)
+        return hdm05_stream(lib, args.hdm05, args.performer, args.frames)
+
     old = baseline_engine(args.baseline)
-    print(f'engine per-frame cost, {args.frames} frames; baseline engine at {args.baseline} '
-          'timed in this run (the machine may be loaded: compare ratios)')
+    what = (f'HDM05 takes of {args.performer} back to back' if args.hdm05 is not None
+            else 'a random walk')
+    print(f'engine per-frame cost, {args.frames} frames of {what}; baseline engine at '
+          f'{args.baseline} timed in this run (the machine may be loaded: compare ratios)')
     base_lib = baseline_library(args.baseline)
-    X0 = stream(base_lib, args.frames)
+    X0 = make_stream(base_lib)
     base_us = per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
                         X0, base_lib.rate_hz, True) * 1e6
     print(f'{"library":<40} {"mode":<28} {"µs/frame":>9} {"vs baseline window":>19} '
@@ -98,7 +125,7 @@ def main(argv=None):
           f'{1.0:18.2f}x')
     for folder in [None] + list(args.models):
         lib = load_library(folder).recognition_view()    # the channels the recognizer scores
-        X = stream(lib, args.frames)
+        X = make_stream(lib)
         name = 'default' if folder is None else pathlib.Path(folder).name
         record = lib.records.get(current.RECORD) or {}
         w = float(record.get('window_s', 2.0))
@@ -111,6 +138,8 @@ def main(argv=None):
                  (f'segment, labels ({w_name} s)', {'mode': 'segment', 'window_s': w,
                                                     'boundaries': 'labels'}, False),
                  ('segment, switching', {'mode': 'segment', 'boundaries': 'switching'}, False),
+                 ('segment, switching, no merge', {'mode': 'segment', 'boundaries': 'switching',
+                                                   'merge_s': 0.0}, False),
                  ('continuous', {'mode': 'continuous', 'window_s': w}, True)]
         runs = {label: [] for label, _, _ in cases}
         for _ in range(max(1, args.repeat)):

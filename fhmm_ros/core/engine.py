@@ -305,7 +305,8 @@ class StreamRecognizer:
         if self.boundaries != 'switching':
             self.merge_s = self.merge_nats = 0.0
             self.merge_frames = 0
-        self._segment_models, self._emission = models, emission   # a held segment's bank
+        self._segment_models, self._emission = models, emission   # a spare segment bank
+        self._spare = None                    # a segment bank to score the next one with
         self._outbox = collections.deque()    # closed segments not yet handed out
         if self.boundaries == 'labels':
             self._labeller = MultiWindowScorer(models, windows, n_filters=n_filters,
@@ -351,10 +352,8 @@ class StreamRecognizer:
             self._current_label = None            # the window label the segment stands for
             self._run_label, self._run_start = None, 0
             self._cut = None                      # a boundary waiting for the next push
-            # merging: the segment's fed frames while it is shorter than merge_s, and a
-            # held short segment [its Recognition, a bank scoring it and all frames fed
-            # since, that bank's log P and frames]
-            self._buffer = [] if self.merge_frames else None
+            # merging: a held short segment [its Recognition, the bank that scored it and
+            # goes on with every frame fed since, that bank's log P and frames]
             self._held = None
 
     @property
@@ -500,10 +499,6 @@ class StreamRecognizer:
         frame, densities = self._pending.popleft()
         self._log_p, self._n = self._bank.update(frame, densities)
         self._fed += 1
-        if self._buffer is not None:
-            self._buffer.append((frame, densities))
-            if len(self._buffer) >= self.merge_frames:    # too long to be held back
-                self._buffer = None
         if self._held is not None:
             held = self._held
             held[2], held[3] = held[1].update(frame, densities)
@@ -562,11 +557,13 @@ class StreamRecognizer:
         Hand out a closed segment (automatic boundaries), merging or holding it back.
 
         A held segment is merged with this one or comes out before it; this one is held in
-        turn if it is shorter than merge_s (not at the end of a stream segment: final).
+        turn if it is shorter than merge_s (not at the end of a stream segment: final). A
+        held segment keeps the bank that scored it, which goes on with the next segment's
+        frames (its log P is then the two scored whole); the next one gets a spare bank.
         """
-        buffer, self._buffer = self._buffer, ([] if self.merge_frames else None)
         held, self._held = self._held, None
         if held is not None:
+            self._spare = held[1]
             if result is not None and self._merges(held[0], result, held[2], held[3]):
                 self._outbox.append(decide(self.labels, held[2], held[3], self.threshold,
                                            result.stamp, self.offsets, held[0].start))
@@ -574,12 +571,12 @@ class StreamRecognizer:
             self._outbox.append(held[0])
         if result is None:
             return
-        if buffer is not None and not final:
-            bank = BankScorer(self._segment_models, emission=self._emission)
-            log_p = n = None
-            for frame, densities in buffer:
-                log_p, n = bank.update(frame, densities)
-            self._held = [result, bank, log_p, n]
+        if result.frames < self.merge_frames and not final:
+            self._held = [result, self._bank, self._log_p, self._n]
+            self._bank = self._spare or BankScorer(self._segment_models,
+                                                   emission=self._emission)
+            self._spare = None
+            self._bank.reset()
         else:
             self._outbox.append(result)
 
