@@ -818,6 +818,23 @@ def choose_switching(folds, offsets, window_s=2.0, seed=0, grid=None, jobs=1):
     return best, best_value
 
 
+def _best_switching(folds, offsets, window_s, seed, candidates):
+    """
+    Return the best (switching parameters, figure) of candidates [(params, figure or None)].
+
+    A candidate without a figure is streamed on every fold (grid_stream's segment plus take
+    accuracy, averaged over the folds); ties keep the first.
+    """
+    best, best_value = None, -1.0
+    for params, known in candidates:
+        if known is None:
+            known = np.mean([grid_stream(f['lib'], f['takes'], 'switching', offsets, window_s,
+                                         seed, params) for f in folds])
+        if float(known) > best_value:
+            best, best_value = params, float(known)
+    return best, best_value
+
+
 def choose_min_segment(folds, offsets, switching, window_s=2.0, seed=0,
                        grid=MIN_SEGMENT_GRID, value=None):
     """
@@ -828,17 +845,9 @@ def choose_min_segment(folds, offsets, switching, window_s=2.0, seed=0,
     ties keep the first. value: the filter's own figure if known (choose_switching's), which
     is min_segment_s 0's, so that point is not streamed again.
     """
-    best, best_value = None, -1.0
-    for shortest in grid:
-        params = {**switching, 'min_segment_s': float(shortest)}
-        if shortest == 0 and value is not None:
-            figure = float(value)
-        else:
-            figure = float(np.mean([grid_stream(f['lib'], f['takes'], 'switching', offsets,
-                                                window_s, seed, params) for f in folds]))
-        if figure > best_value:
-            best, best_value = params, figure
-    return best, best_value
+    return _best_switching(folds, offsets, window_s, seed, [
+        ({**switching, 'min_segment_s': float(shortest)}, value if shortest == 0 else None)
+        for shortest in grid])
 
 
 def choose_merge(folds, offsets, switching, window_s=2.0, seed=0, grid=MERGE_GRID, value=None):
@@ -849,17 +858,9 @@ def choose_merge(folds, offsets, switching, window_s=2.0, seed=0, grid=MERGE_GRI
     folds of segment accuracy plus take accuracy, as choose_min_segment ranks; ties keep the
     first (off). value: the figure without merging if known (choose_min_segment's).
     """
-    best, best_value = None, -1.0
-    for merge_s, merge_nats in grid:
-        params = {**switching, 'merge_s': float(merge_s), 'merge_nats': float(merge_nats)}
-        if merge_s == 0 and value is not None:
-            figure = float(value)
-        else:
-            figure = float(np.mean([grid_stream(f['lib'], f['takes'], 'switching', offsets,
-                                                window_s, seed, params) for f in folds]))
-        if figure > best_value:
-            best, best_value = params, figure
-    return best, best_value
+    return _best_switching(folds, offsets, window_s, seed, [
+        ({**switching, 'merge_s': float(merge_s), 'merge_nats': float(merge_nats)},
+         value if merge_s == 0 else None) for merge_s, merge_nats in grid])
 
 
 # -- one outer fold ---------------------------------------------------------------------------
