@@ -10,8 +10,9 @@ boundaries (switching filter + segment scorer) and continuous mode (the switchin
 filter, a result every frame), the last column its ratio to this engine's window mode on
 the same library (the continuous mode's target: <= 1.5x). Each library's cases are timed
 round-robin --repeat times: µs/frame is each case's fastest run (the least disturbed by other
-load on the machine), the last column the median over rounds of its time / window mode's time
-in the same round. --models LIB times another library
+load on the machine; the baseline's window mode too, timed --repeat times first), the last
+column the median over rounds of its time / window mode's time in the same round.
+--models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Libraries are timed as the recognizer
 scores them (Library.recognition_view: without joints their record leaves unscored).
 --hdm05 ROOT streams real takes instead of the random walk: one performer's (--performer)
@@ -117,8 +118,9 @@ def main(argv=None):
           f'{args.baseline} timed in this run (the machine may be loaded: compare ratios)')
     base_lib = baseline_library(args.baseline)
     X0 = make_stream(base_lib)
-    base_us = per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
-                        X0, base_lib.rate_hz, True) * 1e6
+    base_us = min(per_frame(lambda: old.StreamRecognizer(base_lib, mode='window', window_s=2.0),
+                            X0, base_lib.rate_hz, True)
+                  for _ in range(max(1, args.repeat))) * 1e6     # the fastest, as for the rest
     print(f'{"library":<40} {"mode":<28} {"µs/frame":>9} {"vs baseline window":>19} '
           f'{"vs window here":>15}')
     print(f'{"default at baseline (baseline engine)":<40} {"window 2 s":<28} {base_us:9.1f} '
