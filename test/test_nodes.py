@@ -195,6 +195,27 @@ def test_reset_service_ends_the_segment(recognizer):
     assert probe.wait_for(lambda: probe.labels == ['sneak2StepsLStart'])
 
 
+@pytest.mark.parametrize('recognizer', [{'mode': 'segment', 'boundaries': 'switching',
+                                         'gap_s': 30.0}], indirect=True)
+def test_reset_hands_out_a_held_short_segment_and_the_last_one(recognizer):
+    node, probe = recognizer
+    hop, throw = motion('hopBothLegs1hops'), motion('throwBasketball')
+    assert 0 < len(hop) < node.engine.merge_frames     # short: held back to be merged
+    probe.stream(np.vstack([hop, throw]))
+    assert probe.wait_for(lambda: node.stats.accepted == len(hop) + len(throw))
+    assert node.stats.segments == 0 and node.engine.holding   # the hop waits for the throw
+    client = probe.node.create_client(Trigger, 'recognizer/reset')
+    assert client.wait_for_service(timeout_sec=5.0)
+    future = client.call_async(Trigger.Request())
+    assert probe.wait_for(future.done)
+    # no one model explains a hop and a throw: both come out, in order; the reply names the
+    # segment the reset ended
+    assert probe.wait_for(lambda: len(probe.labels) == 2)
+    assert probe.labels == ['hopBothLegs1hops', 'throwBasketball']
+    assert future.result().success and 'throwBasketball' in future.result().message
+    assert not node.engine.holding and node.stats.segments == 2
+
+
 @pytest.mark.parametrize('recognizer', [{'threshold': 1e6, 'publish_rate_hz': 0.0}],
                          indirect=True)
 def test_below_threshold_the_label_is_unknown(recognizer):

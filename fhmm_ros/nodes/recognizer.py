@@ -395,7 +395,7 @@ class Recognizer(Node):
 
     # -- segment ends ------------------------------------------------------------------------
     def _end_segment(self, silence=False):
-        """Close the segment (segment mode: publish it) or clear the window."""
+        """Close the segment (segment mode: publish it, and any held one); return the last."""
         closed = self.engine.end_stream() if silence else self.engine.end_segment()
         self._last_publish = -math.inf
         if closed is not None and self.engine.mode != 'window':
@@ -403,8 +403,8 @@ class Recognizer(Node):
             more = self.engine.pop_closed()    # a held segment and the last one, apart
             while more is not None:
                 self._segment_closed(more, self._segment_stamp(more, self._last_stamp_msg))
-                more = self.engine.pop_closed()
-        return closed
+                closed, more = more, self.engine.pop_closed()
+        return closed                          # the last one handed out
 
     def _check_silence(self):
         try:
