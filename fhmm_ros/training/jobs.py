@@ -113,16 +113,53 @@ def _call(key, fn, kwargs, ticker):
     return key, fn(**kwargs)
 
 
-def _drain(channel, progress, stop):
-    """Move ticks from a worker channel to the bars until stop is set and it is empty."""
-    while True:
-        try:
-            item = channel.get(timeout=0.1)
-        except Exception:         # queue.Empty (manager proxy) or a timeout (Dask queue)
-            if stop.is_set():
-                return
-            continue
-        progress.tick(*item)
+FLUSH = '__fhmm_ros_flush__'     # a marker the runner puts behind a finished task's ticks
+FLUSH_TIMEOUT_S = 30.0           # progress is only shown: never wait longer for it
+
+
+class _Drain:
+    """
+    A thread moving ticks from a worker channel to the bars, in the order they were put.
+
+    A worker puts its last tick before it returns, so when a task's result is back, flush()
+    puts a marker behind its ticks and waits until the thread reaches it: the fit's last
+    iteration is drawn before done() closes its bar, however loaded the machine.
+    """
+
+    def __init__(self, channel, progress):
+        self.channel, self.progress = channel, progress
+        self.stop = threading.Event()
+        self.cond = threading.Condition()
+        self.put = self.reached = 0
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        while True:
+            try:
+                item = self.channel.get(timeout=0.1)
+            except Exception:     # queue.Empty (manager proxy) or a timeout (Dask queue)
+                if self.stop.is_set():
+                    return
+                continue
+            if item[0] == FLUSH:
+                with self.cond:
+                    self.reached = max(self.reached, item[1])
+                    self.cond.notify_all()
+            else:
+                self.progress.tick(*item)
+
+    def flush(self):
+        """Wait until every tick put before now is drawn (at most FLUSH_TIMEOUT_S)."""
+        self.put += 1
+        self.channel.put((FLUSH, self.put))
+        with self.cond:
+            self.cond.wait_for(lambda: self.reached >= self.put, timeout=FLUSH_TIMEOUT_S)
+
+    def close(self):
+        """Stop the thread once the channel is empty."""
+        self.stop.set()
+        self.thread.join()
 
 
 class Runner:
@@ -189,13 +226,11 @@ class Runner:
     def _run_loky(self, tasks, progress):
         from joblib import delayed, Parallel
         order = sorted(tasks, key=lambda t: -t.size)
-        manager, channel, stop, thread = None, None, threading.Event(), None
+        manager, channel, drain = None, None, None
         if progress.enabled and any(t.steps for t in tasks):
             manager = multiprocessing.get_context('spawn').Manager()   # no fork: threads
             channel = manager.Queue()
-            thread = threading.Thread(target=_drain, args=(channel, progress, stop),
-                                      daemon=True)
-            thread.start()
+            drain = _Drain(channel, progress)
         results = {}
         try:
             calls = (delayed(_call)(t.key, t.fn, t.kwargs,
@@ -205,11 +240,12 @@ class Runner:
                                 return_as='generator_unordered')
             for key, result in parallel(calls):
                 results[key] = result
+                if drain is not None:
+                    drain.flush()
                 progress.done(key)
         finally:
-            stop.set()
-            if thread is not None:
-                thread.join()
+            if drain is not None:
+                drain.close()
             if manager is not None:
                 manager.shutdown()
         return results
@@ -217,12 +253,10 @@ class Runner:
     def _run_dask(self, tasks, progress):
         from distributed import as_completed, Queue
         client = self.dask_client()
-        channel, stop, thread = None, threading.Event(), None
+        channel, drain = None, None
         if progress.enabled and any(t.steps for t in tasks):
             channel = Queue(f'fhmm_ros-progress-{uuid.uuid4().hex}', client=client)
-            thread = threading.Thread(target=_drain, args=(channel, progress, stop),
-                                      daemon=True)
-            thread.start()
+            drain = _Drain(channel, progress)
         run = uuid.uuid4().hex[:12]
         order = sorted(tasks, key=lambda t: -t.size)
         futures = [client.submit(_call, t.key, t.fn, t.kwargs,
@@ -234,11 +268,12 @@ class Runner:
             for future in as_completed(futures, loop=client.loop):
                 key, result = future.result()
                 results[key] = result
+                if drain is not None:
+                    drain.flush()
                 progress.done(key)
         finally:
-            stop.set()
-            if thread is not None:
-                thread.join()
+            if drain is not None:
+                drain.close()
             for future in futures:
                 future.release()
         return results
