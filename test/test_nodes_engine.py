@@ -330,11 +330,16 @@ def _total(segment):
     return float(np.max(segment.scores)) * segment.frames
 
 
-def test_a_short_switching_segment_merges_with_the_next_when_one_model_explains_both(lib):
+def _slow_fast_slow():
+    """Return three motions back to back and switching-boundary options that cut them."""
     rng = np.random.default_rng(17)
     X = np.concatenate([wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)])
-    options = {'mode': 'segment', 'min_duration_s': 0.0, 'boundaries': 'switching',
+    return X, {'mode': 'segment', 'min_duration_s': 0.0, 'boundaries': 'switching',
                'switch': 1e-3, 'scale': 0.1}
+
+
+def test_a_short_switching_segment_merges_with_the_next_when_one_model_explains_both(lib):
+    X, options = _slow_fast_slow()
     free = _switching_segments(StreamRecognizer(lib, **options), X)
     assert [c.label for c in free] == ['slow', 'fast', 'slow']
     first, second = free[0], free[1]
@@ -363,10 +368,7 @@ def test_a_short_switching_segment_merges_with_the_next_when_one_model_explains_
 
 
 def test_a_held_segment_comes_out_at_the_next_close_or_the_end_of_the_stream(lib):
-    rng = np.random.default_rng(17)
-    X = np.concatenate([wave(0.5, 60, rng), wave(2.0, 60, rng), wave(0.5, 60, rng, 0.3)])
-    options = {'mode': 'segment', 'min_duration_s': 0.0, 'boundaries': 'switching',
-               'switch': 1e-3, 'scale': 0.1}
+    X, options = _slow_fast_slow()
     free = _switching_segments(StreamRecognizer(lib, **options), X)
     engine = StreamRecognizer(lib, merge_s=10.0, merge_nats=0.0, **options)  # all are short
     closed = feed(engine, X)

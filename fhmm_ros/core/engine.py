@@ -575,8 +575,7 @@ class StreamRecognizer:
             self._held = [result, self._bank, self._log_p, self._n]
             self._bank = self._spare or BankScorer(self._segment_models,
                                                    emission=self._emission)
-            self._spare = None
-            self._bank.reset()
+            self._spare = None                 # _close_at resets it for the next segment
         else:
             self._outbox.append(result)
 
