@@ -13,11 +13,14 @@ from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.marginal import marginal
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.tilt import is_tilt, joint_channels, tilt_columns, WITHOUT_TILT
+from fhmm_ros.core.widths import check_factor, scaled_variances
 from fhmm_ros.library.errors import LibraryError
 import numpy as np
 
 RECOGNITION = 'recognition'    # the index record of the recognizer's calibration (core.engine)
 UNSCORED = 'unscored'          # in it: joints recognition leaves out (recognition_view)
+VARIANCE_SCALE = 'variance_scale'   # in it: the factor recognition scales variances by
+SCALED = 'variances_scaled_by'      # records of a view whose variances are scaled (not saved)
 
 
 @dataclass(frozen=True, eq=False)
@@ -175,7 +178,10 @@ class Library:
             records[RECOGNITION] = {**calibration, **alone}     # calibrated on the joints
         elif alone is not None:
             records[RECOGNITION] = calibration
-        return Library(models, path=self.path, attribution=self.attribution, records=records)
+        view = Library(models, path=self.path, attribution=self.attribution, records=records)
+        if SCALED in self.records:        # a recognition view: widths as its record now says
+            return view.with_variance_scale(view.recorded_variance_scale())
+        return view
 
     def without_tilt(self):
         """Return the library scoring the joints alone: marginal(joints); itself without tilt."""
@@ -188,8 +194,10 @@ class Library:
         A library whose recognition record lists joints under UNSCORED (chosen by LOPO:
         joints that tell performers apart more than motions) is scored by its models' exact
         marginal over the other channels; that record, calibrated on the marginal, is kept
-        whole (its joints-alone part included). Generation uses the library itself. Without
-        the list, or when those joints are already out: the library itself.
+        whole (its joints-alone part included). Its VARIANCE_SCALE, if any (chosen by LOPO),
+        scales every variance (with_variance_scale); a marginal of the view (a stream without
+        the tilt) takes the scale of the record it gets. Generation uses the library itself.
+        Without either, or when both are applied already: the library itself.
         """
         record = self.records.get(RECOGNITION) or {}
         listed = record.get(UNSCORED) or ()
@@ -199,10 +207,40 @@ class Library:
         gone = set(self.records.get('marginal_of') or ())     # already left out: a view
         view = self.without_joints([n for n in listed if n not in gone],
                                    f'{RECOGNITION}.{UNSCORED}')
-        if view is self:
+        if view is not self:
+            view = Library(view.models, path=self.path, attribution=self.attribution,
+                           records={**view.records, RECOGNITION: record})
+        alone = record.get(WITHOUT_TILT) or {}
+        if SCALED in view.records or not (VARIANCE_SCALE in record or VARIANCE_SCALE in alone):
+            return view
+        return view.with_variance_scale(view.recorded_variance_scale())
+
+    def recorded_variance_scale(self):
+        """Return the recognition record's VARIANCE_SCALE (1 when absent); LibraryError if bad."""
+        record = self.records.get(RECOGNITION) or {}
+        given = record.get(VARIANCE_SCALE, 1.0)
+        try:
+            return check_factor(given)
+        except ValueError as exc:
+            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{VARIANCE_SCALE}',
+                               str(exc)) from None
+
+    def with_variance_scale(self, factor):
+        """
+        Return the library with every model's variances `factor` times the fitted ones.
+
+        A view (not saved): its records say the factor under SCALED (1 included), and a
+        view of a view is scaled from the fitted variances, not from the view's. Its
+        marginals keep the record's factor (marginal). Itself when that changes nothing.
+        """
+        factor = check_factor(factor)
+        applied = float(self.records.get(SCALED, 1.0))
+        if factor == applied and SCALED in self.records:
             return self
-        return Library(view.models, path=self.path, attribution=self.attribution,
-                       records={**view.records, RECOGNITION: record})
+        models = self.models if factor == applied else [
+            replace(m, model=scaled_variances(m.model, factor / applied)) for m in self.models]
+        return Library(models, path=self.path, attribution=self.attribution,
+                       records={**self.records, SCALED: factor})
 
     def without_joints(self, names, field='joints'):
         """

@@ -28,6 +28,7 @@ from fhmm_ros.core.engine import (BOUNDARIES, calibration, MODES, RECORD, Reject
 from fhmm_ros.core.imu_tilt import IMU_REASONS, ImuTilt, NO_IMU
 from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.library import load_library
+from fhmm_ros.library.models import SCALED
 from fhmm_ros.nodes import common
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
@@ -170,11 +171,13 @@ class Recognizer(Node):
         self.create_timer(p.get('diagnostics_period_s'), self._publish_diagnostics)
         calibrated = 'calibrated' if record else 'no calibration record'
         unscored = self.full_library.records.get('marginal_of') or ()
+        widths = float(self.library.records.get(SCALED, 1.0))    # the record's variance scale
         self.get_logger().info(
             f'{len(self.library)} models ({", ".join(self.library.labels)}) at '
             f'{self.library.rate_hz:g} Hz from {self.library.path} ({calibrated}; observing '
             f'{self.library.features.describe()}, frames scored by '
             f'{self.library.emission.describe()}'
+            + (f' at {widths:g} x the fitted variances' if widths != 1.0 else '')
             + (f'; not scoring {", ".join(unscored)}' if unscored else '') + '); mode '
             f'{p.get("mode")}, window {self.window_s:g} s'
             + (f' x {list(self.engine.window_scales)}' if len(self.engine.window_scales) > 1
