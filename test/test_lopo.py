@@ -14,6 +14,7 @@ from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library import add_models, Library, load_library, MotionModel, save_library
+from fhmm_ros.library.models import SCALED
 import numpy as np
 import pytest
 
@@ -338,6 +339,31 @@ def test_the_switching_grid_picks_the_same_on_two_processes_as_on_one(fold):
 
 
 @pytest.mark.slow
+def test_the_variance_scale_is_the_best_of_the_grid_by_take_and_window_accuracy(fold):
+    lib, test = fold['lib'], fold['test'][::3]
+    truth = np.array([lib.labels.index(t[0]) for t in test])
+    folds = [{'lib': lib, 'takes': test, 'truth': truth, 'scores': lopo.take_scores(lib, test)}]
+    zero = np.zeros(len(lib))
+    grid = (1.0, 0.4, 1e4)
+    picked, values = lopo.choose_variance_scale(folds, 'none', 1.0, grid=grid)
+    for factor in grid:         # by hand: the library's view, its takes and its window stream
+        wide = lib.with_variance_scale(factor)
+        take = np.mean(np.argmax(lopo.take_scores(wide, test), axis=1) == truth)
+        scores, right = lopo.counted_scores(lopo.run_stream(
+            wide, test, 'window', zero, -math.inf, 1.0, 0, label_map=False), lib.labels)
+        assert values[factor] == {'take_accuracy': take,
+                                  'window_accuracy': np.mean(np.argmax(scores, 1) == right)}
+    sums = {k: sum(v.values()) for k, v in values.items()}
+    assert sums[picked] == max(sums.values()) and sums[1e4] < sums[1.0]    # far too wide
+    assert lopo.choose_variance_scale(folds, 'none', 1.0, grid=(1.0, 1.0 + 1e-12))[0] == 1.0
+    assert lopo.choose_variance_scale(folds, 'none', 1.0, grid=(1.0 + 1e-12, 1.0))[0] != 1.0
+    scaled = lopo.scaled_fold(folds[0], picked)        # what calibrate goes on with
+    assert scaled['lib'].records.get(SCALED, 1.0) == picked
+    np.testing.assert_array_equal(scaled['scores'], lopo.take_scores(
+        lib.with_variance_scale(picked), test))
+
+
+@pytest.mark.slow
 def test_the_calibration_record_reaches_the_engine(fold, tmp_path):
     lib = fold['lib']
     folder = tmp_path / 'lib'
@@ -413,6 +439,7 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     # grid_points has its own test; here the protocol runs 13 calibrations
     monkeypatch.setattr(lopo, 'CONTINUOUS_GRID', {
         'switch': (1e-3,), 'scale': (0.03,), 'entry': ('start',), 'end_switch': (None, 1e-3)})
+    monkeypatch.setattr(lopo, 'VARIANCE_GRID', (1.0, 0.3, 3.0))
     keep = ('hopBothLegs1hops', 'squat1Reps', 'throwBasketball')
     takes = _first_takes([t for t in fold['takes'] if t[0] in keep], 3)
     assert len(takes) == 27
@@ -462,6 +489,8 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
                                     label_map=True)
     back = load_library(lib.path)
     assert back.records[RECORD]['threshold'] == record['threshold']
+    assert record['variance_scale'] in lopo.VARIANCE_GRID     # recognition scores with it
+    assert back.recognition_view().records.get(SCALED, 1.0) == record['variance_scale']
     assert [m.label for m in back] == [m.label for m in lib]      # models untouched
     engine = StreamRecognizer(back, mode='window', window_s=1.0)
     assert engine.threshold == record['threshold']['window'] > -math.inf
@@ -495,6 +524,8 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
         assert (filter_part.pop('merge_s'), filter_part.pop('merge_nats')) in lopo.MERGE_GRID
         assert filter_part in list(lopo.grid_points())
         assert r['window_map'] is None and 'window_unmapped' not in r   # no label map asked
+        assert r['variance_scale'] in lopo.VARIANCE_GRID        # chosen on the inner folds
+        assert r['inner'] == pytest.approx(r['inner_variance_scale'][r['variance_scale']])
         assert 0.0 <= r['inner_switching'] <= 2.0 and set(r['inner']) == {
             'take_accuracy', 'window_accuracy'}          # the choice rule's figures only
     assert 'continuous' in text and 'segment (switching)' in text

@@ -13,7 +13,8 @@ model's filter: its results scored as window mode's, its label-change cuts as se
 Settings are chosen without the test takes (nested): for an outer fold, each candidate is
 scored by the inner LOPO on the training performers only (train on one, test on the other),
 and the per-model offsets and unknown thresholds are calibrated on those inner held-out
-scores as well, and so are the continuous mode's switch hazard, emission scale, entry and
+scores as well (after the factor recognition scales every variance by, VARIANCE_GRID), and so
+are the continuous mode's switch hazard, emission scale, entry and
 end-state hazard end_switch (CONTINUOUS_GRID, best inner share of results right; segment mode's
 switching boundaries by the inner segment figures). The default library's calibration
 comes from the outer folds' held-out scores (its performers are all of them).
@@ -39,7 +40,7 @@ from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.tilt import is_tilt, WITHOUT_TILT
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
-from fhmm_ros.library.models import UNSCORED
+from fhmm_ros.library.models import UNSCORED, VARIANCE_SCALE
 from fhmm_ros.training.tempo import check_speeds as tempo_speeds
 import numpy as np
 from scipy.optimize import minimize
@@ -66,6 +67,9 @@ MIN_SEGMENT_GRID = (0.0, 0.4, 0.6, 0.8)
 # (seconds under which a segment is held, nats per frame of it that one model may lose
 # against two), chosen after min_segment_s. Off first: ties keep segments apart.
 MERGE_GRID = ((0.0, 0.0), (1.5, 4.0), (1.5, 8.0), (1.5, 12.0), (2.0, 4.0), (2.0, 8.0))
+# The factor recognition scales every model's variances by (core/widths.py), chosen first
+# in a calibration by the folds' take and window accuracy. 1 first: ties keep the fitted ones.
+VARIANCE_GRID = (1.0, 0.25, 0.35, 0.5, 0.7, 1.5, 2.0, 3.0)
 # Window mode's label map (core/label_map.py): its weight penalties, one chosen per
 # calibration by fitting on all but one held-out fold and scoring the fold left out.
 MAP_PENALTIES = (0.01, 0.03, 0.1, 0.3)
@@ -656,19 +660,16 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     folds, 'segment_switching': segment mode's switching filter (choose_switching) with its
     min_segment_s (choose_min_segment), merge_s and merge_nats (choose_merge), ...}. The
     window threshold is the quantile of the
-    window winners' calibrated scores (the map's winners when it is kept).
+    window winners' calibrated scores (the map's winners when it is kept). 'variance_scale':
+    the factor every variance is scaled by (choose_variance_scale), chosen first: every other
+    value is calibrated on the folds' libraries scaled by it; 'variance_scale_value': the
+    figure of each factor tried.
     """
+    variance_scale, variance_value = choose_variance_scale(folds, normaliser, window_s, seed)
+    folds = [scaled_fold(f, variance_scale) for f in folds]
     scores = np.concatenate([f['scores'] for f in folds])
     truth = np.concatenate([f['truth'] for f in folds])
     offsets = fit_offsets(scores, truth, normaliser)
-    cross = []
-    for i, f in enumerate(folds):
-        others = [g for j, g in enumerate(folds) if j != i]
-        if not others:
-            continue
-        o = fit_offsets(np.concatenate([g['scores'] for g in others]),
-                        np.concatenate([g['truth'] for g in others]), normaliser)
-        cross.append(_accuracy(f['scores'], f['truth'], o))
     windows = [counted_scores(run_stream(f['lib'], f['takes'], 'window', offsets, -math.inf,
                                          window_s, seed, label_map=False), f['lib'].labels)
                for f in folds]
@@ -692,6 +693,7 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     switching, switching_value = choose_merge(folds, offsets, switching, window_s, seed,
                                               value=switching_value)
     return {'offsets': offsets, 'lag_s': max(lags, key=lags.get),
+            'variance_scale': variance_scale, 'variance_scale_value': variance_value,
             'window_map': kept, 'window_map_figures': window_map and {
                 k: v for k, v in window_map.items() if k != 'map'},
             'window_accuracy': float(np.mean([np.mean(np.argmax(v, axis=1) == t)
@@ -704,7 +706,61 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
                                 'window': _threshold(window_best, q),
                                 'continuous': _threshold(continuous_best, q)}
                             for q in QUANTILES},
-            'crossfit_accuracy': float(np.mean(cross)) if cross else math.nan}
+            'crossfit_accuracy': crossfit_accuracy(folds, normaliser)}
+
+
+def scaled_fold(fold, factor):
+    """Return a heldout() fold whose library scales every variance by factor, rescored."""
+    if factor == fold.get('variance_scale', 1.0):
+        return fold
+    lib = fold['lib'].with_variance_scale(factor)
+    return {**fold, 'lib': lib, 'scores': take_scores(lib, fold['takes']),
+            'variance_scale': factor}
+
+
+def crossfit_accuracy(folds, normaliser):
+    """Return the folds' mean take accuracy, each with offsets fitted on the other folds."""
+    cross = []
+    for i, f in enumerate(folds):
+        others = [g for j, g in enumerate(folds) if j != i]
+        if not others:
+            continue
+        o = fit_offsets(np.concatenate([g['scores'] for g in others]),
+                        np.concatenate([g['truth'] for g in others]), normaliser)
+        cross.append(_accuracy(f['scores'], f['truth'], o))
+    return float(np.mean(cross)) if cross else math.nan
+
+
+def window_accuracy(folds, offsets, window_s=2.0, seed=0):
+    """Return the folds' mean share of window results right (the scores' argmax)."""
+    windows = [counted_scores(run_stream(f['lib'], f['takes'], 'window', offsets, -math.inf,
+                                         window_s, seed, label_map=False), f['lib'].labels)
+               for f in folds]
+    return float(np.mean([np.mean(np.argmax(v, axis=1) == t) for v, t in windows]))
+
+
+def choose_variance_scale(folds, normaliser, window_s=2.0, seed=0, grid=None):
+    """
+    Return (factor, {factor: {'take_accuracy', 'window_accuracy'}}): the best variance scale.
+
+    Its figures are the ones run() ranks settings by, summed: the folds' take accuracy with
+    offsets cross-fitted (crossfit_accuracy; with one fold, offsets fitted on it) and their
+    share of window results right, the window streams calibrated by offsets fitted on every
+    fold. grid: the factors tried (None: VARIANCE_GRID); ties keep the first (VARIANCE_GRID's
+    1: the fitted variances).
+    """
+    values = {}
+    for factor in VARIANCE_GRID if grid is None else grid:
+        scaled = [scaled_fold(f, factor) for f in folds]
+        scores = np.concatenate([f['scores'] for f in scaled])
+        truth = np.concatenate([f['truth'] for f in scaled])
+        offsets = fit_offsets(scores, truth, normaliser)
+        take = (crossfit_accuracy(scaled, normaliser) if len(folds) > 1
+                else _accuracy(scores, truth, offsets))
+        values[float(factor)] = {'take_accuracy': take, 'window_accuracy': window_accuracy(
+            scaled, offsets, window_s, seed)}
+    sums = {k: sum(v.values()) for k, v in values.items()}
+    return next(k for k, v in sums.items() if v == max(sums.values())), values
 
 
 def choose_label_map(labels, windows, penalties=MAP_PENALTIES):
@@ -875,6 +931,7 @@ def confusion(truth, predicted, labels):
 
 def evaluate_outer(lib, test, calib, window_s=2.0, seed=0, leave_out=True):
     """Score the held-out performer's takes with a fold library and its calibration."""
+    lib = lib.with_variance_scale(calib.get('variance_scale', 1.0))
     labels = lib.labels
     offsets, thr = calib['offsets'], calib['threshold']
     truth = np.array([labels.index(t[0]) for t in test])
@@ -1012,6 +1069,8 @@ def run(takes, candidates, normalisers=('none',), windows=(2.0,), cache='/tmp/lo
                     result['window_map'] = calib['window_map_figures']
                     result['threshold'] = calib['threshold']
                     result['lag_s'] = calib['lag_s']
+                    result['variance_scale'] = calib['variance_scale']
+                    result['inner_variance_scale'] = calib['variance_scale_value']
                     result['offsets'] = dict(zip(lib.labels, map(float, calib['offsets'])))
                     result['settings'] = settings.record()
                     result['normaliser'], result['window_s'] = norm, window_s
@@ -1031,9 +1090,10 @@ def screen(takes, candidates, windows=(2.0,), cache='/tmp/lopo_cache', jobs=1, s
     Return the choice rule's figures alone (no offsets, calibration or grids): a first look.
 
     Per outer fold and candidate (normaliser none): the inner folds' take and window
-    accuracy exactly as run() ranks by, and the outer fold's whole takes and window results
-    (argmax of the scores, nothing thresholded), from the same cached fold libraries. The
-    window streams are the only ones run, so this costs a small part of run(). Returns
+    accuracy exactly as run() ranks by (at the variance scale the inner folds choose), and
+    the outer fold's whole takes and window results at that scale (argmax of the scores,
+    nothing thresholded), from the same cached fold libraries. The window streams are the
+    only ones run, so this costs a small part of run(). Returns
     {'folds': {p: {key: {'inner': {...}, 'take_right', 'takes', 'window'}}},
     'inner_sums': {key: summed inner figures}, 'choice': the key run() would choose}.
     """
@@ -1047,24 +1107,20 @@ def screen(takes, candidates, windows=(2.0,), cache='/tmp/lopo_cache', jobs=1, s
             say(f'fold {p}: {settings.name}: training (or cache)')
             train, test = with_channels(train_all, settings), with_channels(test_all, settings)
             inner = heldout(train, settings, cache, jobs, seed=seed)
-            lib = fold_library(train, settings, cache, jobs)
-            truth = np.array([lib.labels.index(t[0]) for t in test])
-            right = int(np.sum(np.argmax(take_scores(lib, test), axis=1) == truth))
-            zeros = np.zeros(len(lib.labels))
+            trained = fold_library(train, settings, cache, jobs)
+            truth = np.array([trained.labels.index(t[0]) for t in test])
+            zeros = np.zeros(len(trained.labels))
             for window_s in windows:
                 key = f'{settings.name} / none / window {window_name(window_s)} s'
                 say(f'fold {p}: {key}: screening')
-                inner_windows = [counted_scores(run_stream(
-                    f['lib'], f['takes'], 'window', zeros, -math.inf, window_s, seed,
-                    label_map=False), f['lib'].labels) for f in inner]
-                figures = {'take_accuracy': float(np.mean([
-                    _accuracy(f['scores'], f['truth'], zeros) for f in inner])),
-                    'window_accuracy': float(np.mean([np.mean(np.argmax(v, axis=1) == t)
-                                                      for v, t in inner_windows]))}
+                factor, values = choose_variance_scale(inner, 'none', window_s, seed)
+                figures = values[factor]
+                lib = trained.with_variance_scale(factor)
+                right = int(np.sum(np.argmax(take_scores(lib, test), axis=1) == truth))
                 outer = run_stream(lib, test, 'window', zeros, -math.inf, window_s, seed,
                                    label_map=False)
                 fold[key] = {'inner': figures, 'take_right': right, 'takes': len(test),
-                             'window': window_figures(outer)}
+                             'window': window_figures(outer), 'variance_scale': factor}
                 report['inner_sums'][key] = report['inner_sums'].get(key, 0.0) + sum(
                     figures.values())
     report['choice'] = max(report['inner_sums'], key=report['inner_sums'].get)
@@ -1074,14 +1130,16 @@ def screen(takes, candidates, windows=(2.0,), cache='/tmp/lopo_cache', jobs=1, s
 def screen_markdown(report):
     """Return a screen() report as a markdown table, best inner sum first."""
     rows = ['| setting / normaliser / window | inner take + window (summed over folds) | '
-            'whole takes right | window results right |', '|---|---|---|---|']
+            'variance scale per fold | whole takes right | window results right |',
+            '|---|---|---|---|---|']
     for key in sorted(report['inner_sums'], key=report['inner_sums'].get, reverse=True):
         folds = [f[key] for f in report['folds'].values()]
         right, n = sum(f['take_right'] for f in folds), sum(f['takes'] for f in folds)
         w_right = sum(f['window']['right'] for f in folds)
         w_n = sum(f['window']['results'] for f in folds)
         mark = ' (chosen)' if key == report['choice'] else ''
-        rows.append(f'| {key}{mark} | {report["inner_sums"][key]:.3f} | {right}/{n} '
+        scales = ', '.join(f'{f.get("variance_scale", 1.0):g}' for f in folds)
+        rows.append(f'| {key}{mark} | {report["inner_sums"][key]:.3f} | {scales} | {right}/{n} '
                     f'({right / max(n, 1):.1%}) | {w_right / max(w_n, 1):.1%} |')
     return '\n'.join(rows) + '\n'
 
@@ -1168,6 +1226,7 @@ def calibration_without_tilt(folds, normaliser, window_s=2.0, seed=0, jobs=1):
 def calibration_values(calib, labels):
     """Return the recognition record's calibrated values of a calibrate() result."""
     return {'offsets': dict(zip(labels, map(float, calib['offsets']))),
+            VARIANCE_SCALE: float(calib['variance_scale']),
             'threshold': {k: float(v) for k, v in calib['threshold'].items()},
             'lag_s': calib['lag_s'], 'continuous': calib['continuous'],
             'segment_switching': calib['segment_switching']}
@@ -1426,6 +1485,12 @@ def markdown(report):
         lines.append('')
     lines.append('Nested picks: ' + '; '.join(f'{p}: {f["nested_choice"]}'
                                               for p, f in report['folds'].items()))
+    scales = [f['results'][f['nested_choice']].get('variance_scale')
+              for f in report['folds'].values()]
+    if all(x is not None for x in scales):
+        lines.append('')
+        lines.append('Variance scale (inner folds): ' + '; '.join(
+            f'{p}: {x:g}' for p, x in zip(report['folds'], scales)))
     picks = [f['results'][f['nested_choice']].get('continuous_parameters')
              for f in report['folds'].values()]
     if all(picks):
