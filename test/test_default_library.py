@@ -5,8 +5,11 @@ from fhmm_ros.core.engine import RECORD
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.tilt import WITHOUT_TILT
+from fhmm_ros.experiments.lopo import VARIANCE_GRID
 from fhmm_ros.library import load_library
+from fhmm_ros.library.models import SCALED
 from fhmm_ros.training.build import default_settings
+import numpy as np
 import pytest
 import rclpy
 from rclpy.signals import SignalHandlerOptions
@@ -30,6 +33,9 @@ def test_default_library_has_the_settings_of_its_settings_file():
         assert set(alone['threshold']) == {'window', 'segment', 'continuous'}
         assert set(alone['offsets']) == set(lib.labels)
         assert lib.without_tilt().records[RECORD]['threshold'] == alone['threshold']
+        assert alone['variance_scale'] in VARIANCE_GRID     # chosen on the joints alone
+        scored = lib.recognition_view().without_tilt()
+        assert scored.records[SCALED] == alone['variance_scale']
     assert lib.emission == Emission(s.get('emission_dof'))
 
 
@@ -49,6 +55,13 @@ def test_default_library_carries_the_calibration_and_how_it_was_chosen():
     assert (cut.merge_s, cut.merge_nats) == tuple(record['segment_switching'][k]
                                                   for k in ('merge_s', 'merge_nats'))
     assert record['normaliser'] == s['recognition']['normaliser']
+    assert record['variance_scale'] in VARIANCE_GRID and view.records[SCALED] == (
+        record['variance_scale'])             # recognition scores with the calibrated widths
+    for fitted, scored in zip(lib, view):
+        np.testing.assert_allclose(scored.model.state_covars(), record['variance_scale'] * (
+            fitted.model.state_covars()[:, [lib.joint_names.index(n) for n in view.joint_names]
+                                        + [len(lib.joint_names) + lib.joint_names.index(n)
+                                           for n in view.joint_names]]), rtol=1e-15)
     assert set(record['offsets']) == set(lib.labels)
     assert set(record['threshold']) == {'window', 'segment', 'continuous'}
     assert record['lopo'] == s['recognition']['lopo']

@@ -38,39 +38,54 @@ recognition:
     # fold libraries), then the whole protocol for the choice, merged with stage 7's whole run:
     # every fold's inner folds pick it. The figures below are that whole run's (every
     # calibration chosen on the inner folds; streams carrying the tilt)
+    # session 20: every calibration first chooses the factor recognition scales the models'
+    # variances by (lopo.VARIANCE_GRID, 0.25 to 3, by the folds' take + window accuracy; the
+    # inner folds picked bd 0.35, bk 0.7, dg 1; this library's own calibration, on the three
+    # outer folds, 0.5). The figures below are that whole run's (seed 0, the session-18 fold
+    # libraries; every calibration chosen on the inner folds; streams carrying the tilt)
     figures:
       take_accuracy: 1.0
       takes: 188
       take_right: 188
       worst_class: depositFloorR     # every class 100 %
-      window_accuracy: 0.9368
-      window_right: 1838
+      window_accuracy: 0.9414
+      window_right: 1847
       window_results: 1962
-      window_accuracy_thresholded: 0.9108
+      window_accuracy_thresholded: 0.9154
       window_false_unknown: 0.0275
-      segment_accuracy: 0.8756
-      segments: 193
-      segment_take_accuracy: 0.9309
+      segment_accuracy: 0.8796
+      segments: 191
+      segment_take_accuracy: 0.9468
       boundary_error_median_s: 0.2333
-      # session 18: segment mode's switching boundaries also choose min_segment_s on the
-      # inner folds (bd 0.6 s, bk and dg 0); session 19: and merge_s / merge_nats (bd 2 s
-      # within 4 nats, bk 1.5 s within 8, dg off); every other figure unchanged
-      switching_segment_accuracy: 0.9713
-      switching_segments: 174
+      switching_segment_accuracy: 0.9711
+      switching_segments: 173
       switching_segment_take_accuracy: 0.9894
       switching_boundary_error_median_s: 0.0333
-      continuous_accuracy: 0.9164
-      continuous_accuracy_thresholded: 0.8965
-      continuous_segment_accuracy: 0.9222
-      continuous_segments: 180
+      continuous_accuracy: 0.9302
+      continuous_accuracy_thresholded: 0.9103
+      continuous_segment_accuracy: 0.8950
+      continuous_segments: 181
       continuous_boundary_error_median_s: 0.0333
       false_unknown_takes: 0.0106
-      false_label_takes: 0.8032
+      false_label_takes: 0.8191
       false_label_window: 0.9159
       continuous_false_unknown: 0.0245
-      continuous_false_label: 0.9292
+      continuous_false_label: 0.9297
+      variance_scale_by_fold: {bd: 0.35, bk: 0.7, dg: 1.0}
+      by_fold: {bd: {takes: 62/62, window: 0.944, switching: 50/53}, bk: {takes: 65/65, window: 0.927, switching: 63/65}, dg: {takes: 61/61, window: 0.962, switching: 55/55}}
+    # the figures of session 19's calibration (the fitted variances), the same fold libraries
+    before_variance_scale:
+      window_accuracy: 0.9368
+      window_right: 1838
+      window_accuracy_thresholded: 0.9108
+      segment_accuracy: 0.8756
+      switching_segment_accuracy: 0.9713
+      switching_segments: 174
+      continuous_accuracy: 0.9164
+      continuous_segment_accuracy: 0.9222
       by_fold: {bd: {takes: 62/62, window: 0.936}, bk: {takes: 65/65, window: 0.921}, dg: {takes: 61/61, window: 0.962}}
-      # the same fold libraries on streams without the tilt (scored by their marginal models)
+      # the same fold libraries on streams without the tilt (scored by their marginal models;
+      # session 16, not rerun since)
       joints_alone: {take_right: 188, window_accuracy: 0.9195}
     # session 17: three more rounds (hip roll, then ankle roll, then shoulder roll) gained a
     # little on the inner folds (seed 1 agreed) and lost on the held-out performers (93.6,
@@ -83,6 +98,8 @@ recognition:
     # both (merge_s, merge_nats): adopted (inner sum +0.030 / +0.044 at seeds 0 / 1); window
     # mode with a window from where the switching filter says the motion began: inner folds
     # gained, the held-out performers did not; not adopted (docs/results.md, session 19)
+    # session 20: the variance scale became a calibrated value, chosen per library on its
+    # held-out folds (docs/results.md, session 20)
     stage_8_unscored:
       first_round:     # candidates from session 15's look at the outer folds' errors
         inner_sum: {none: 5.558, hip_yaw: 5.569, head: 5.586, head_pan: 5.604, elbows: 5.632, head+elbows: 5.676}

@@ -14,19 +14,21 @@ recognition:
     offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
       jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
       sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-    threshold: {segment: -12.315370187035589, window: -23.695605939109416, continuous: -34.15009952215273}
+    variance_scale: 0.5
+    threshold: {segment: -21.430391379613603, window: -35.53355417643056, continuous: -50.97720909782066}
     lag_s: 0.375
-    continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01}
-    segment_switching: {switch: 0.0001, scale: 0.03, entry: start, end_switch: 0.01, min_segment_s: 0.0,
-      merge_s: 1.5, merge_nats: 4.0}
+    continuous: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.001}
+    segment_switching: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01, min_segment_s: 0.6,
+      merge_s: 0.0, merge_nats: 0.0}
   offsets: {depositFloorR: 0.0, elbowToKnee1RepsLelbowStart: 0.0, grabHighR: 0.0, hopBothLegs1hops: 0.0,
     jogLeftCircle4StepsRstart: 0.0, kickLFront1Reps: 0.0, lieDownFloor: 0.0, rotateArmsBothBackward1Reps: 0.0,
     sneak2StepsLStart: 0.0, squat1Reps: 0.0, throwBasketball: 0.0}
-  threshold: {segment: -17.33235575690835, window: -30.70729348114781, continuous: -44.62265627758879}
-  lag_s: 0.375
-  continuous: {switch: 0.0001, scale: 0.03, entry: start, end_switch: null}
-  segment_switching: {switch: 1.0e-05, scale: 0.1, entry: start, end_switch: 0.01, min_segment_s: 0.6,
-    merge_s: 1.5, merge_nats: 8.0}
+  variance_scale: 0.5
+  threshold: {segment: -28.711740283968297, window: -47.67627173214684, continuous: -62.98337435702402}
+  lag_s: 0.25
+  continuous: {switch: 1.0e-05, scale: 0.03, entry: uniform, end_switch: 0.01}
+  segment_switching: {switch: 1.0e-05, scale: 0.03, entry: start, end_switch: 0.01, min_segment_s: 0.6,
+    merge_s: 0.0, merge_nats: 0.0}
   normaliser: none
   window_s: 0.5
   window_scales: [1.0, 3.0, 6.0]
@@ -45,29 +47,43 @@ recognition:
       takes: 188
       take_right: 188
       worst_class: depositFloorR
-      window_accuracy: 0.9368
-      window_right: 1838
+      window_accuracy: 0.9414
+      window_right: 1847
       window_results: 1962
-      window_accuracy_thresholded: 0.9108
+      window_accuracy_thresholded: 0.9154
       window_false_unknown: 0.0275
-      segment_accuracy: 0.8756
-      segments: 193
-      segment_take_accuracy: 0.9309
+      segment_accuracy: 0.8796
+      segments: 191
+      segment_take_accuracy: 0.9468
       boundary_error_median_s: 0.2333
-      switching_segment_accuracy: 0.9713
-      switching_segments: 174
+      switching_segment_accuracy: 0.9711
+      switching_segments: 173
       switching_segment_take_accuracy: 0.9894
       switching_boundary_error_median_s: 0.0333
-      continuous_accuracy: 0.9164
-      continuous_accuracy_thresholded: 0.8965
-      continuous_segment_accuracy: 0.9222
-      continuous_segments: 180
+      continuous_accuracy: 0.9302
+      continuous_accuracy_thresholded: 0.9103
+      continuous_segment_accuracy: 0.895
+      continuous_segments: 181
       continuous_boundary_error_median_s: 0.0333
       false_unknown_takes: 0.0106
-      false_label_takes: 0.8032
+      false_label_takes: 0.8191
       false_label_window: 0.9159
       continuous_false_unknown: 0.0245
-      continuous_false_label: 0.9292
+      continuous_false_label: 0.9297
+      variance_scale_by_fold: {bd: 0.35, bk: 0.7, dg: 1.0}
+      by_fold:
+        bd: {takes: 62/62, window: 0.944, switching: 50/53}
+        bk: {takes: 65/65, window: 0.927, switching: 63/65}
+        dg: {takes: 61/61, window: 0.962, switching: 55/55}
+    before_variance_scale:
+      window_accuracy: 0.9368
+      window_right: 1838
+      window_accuracy_thresholded: 0.9108
+      segment_accuracy: 0.8756
+      switching_segment_accuracy: 0.9713
+      switching_segments: 174
+      continuous_accuracy: 0.9164
+      continuous_segment_accuracy: 0.9222
       by_fold:
         bd: {takes: 62/62, window: 0.936}
         bk: {takes: 65/65, window: 0.921}
