@@ -73,6 +73,10 @@ recognition:
       continuous_false_label: 0.9297
       variance_scale_by_fold: {bd: 0.35, bk: 0.7, dg: 1.0}
       by_fold: {bd: {takes: 62/62, window: 0.944, switching: 50/53}, bk: {takes: 65/65, window: 0.927, switching: 63/65}, dg: {takes: 61/61, window: 0.962, switching: 55/55}}
+      # the same fold libraries on streams without the tilt (their marginal models, each outer
+      # fold at the scale its inner folds pick for the joints alone: bd 0.35, bk 1, dg 2;
+      # window results by the argmax, as --screen computes them)
+      joints_alone: {take_right: 188, window_accuracy: 0.9225}
     # the figures of session 19's calibration (the fitted variances), the same fold libraries
     before_variance_scale:
       window_accuracy: 0.9368
@@ -85,7 +89,7 @@ recognition:
       continuous_segment_accuracy: 0.9222
       by_fold: {bd: {takes: 62/62, window: 0.936}, bk: {takes: 65/65, window: 0.921}, dg: {takes: 61/61, window: 0.962}}
       # the same fold libraries on streams without the tilt (scored by their marginal models;
-      # session 16, not rerun since)
+      # session 16, measured again in session 20: 1804 of 1962)
       joints_alone: {take_right: 188, window_accuracy: 0.9195}
     # session 17: three more rounds (hip roll, then ankle roll, then shoulder roll) gained a
     # little on the inner folds (seed 1 agreed) and lost on the held-out performers (93.6,

@@ -75,6 +75,7 @@ recognition:
         bd: {takes: 62/62, window: 0.944, switching: 50/53}
         bk: {takes: 65/65, window: 0.927, switching: 63/65}
         dg: {takes: 61/61, window: 0.962, switching: 55/55}
+      joints_alone: {take_right: 188, window_accuracy: 0.9225}
     before_variance_scale:
       window_accuracy: 0.9368
       window_right: 1838
