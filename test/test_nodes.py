@@ -195,25 +195,37 @@ def test_reset_service_ends_the_segment(recognizer):
     assert probe.wait_for(lambda: probe.labels == ['sneak2StepsLStart'])
 
 
-@pytest.mark.parametrize('recognizer', [{'mode': 'segment', 'boundaries': 'switching',
-                                         'gap_s': 30.0}], indirect=True)
-def test_reset_hands_out_a_held_short_segment_and_the_last_one(recognizer):
-    node, probe = recognizer
-    hop, throw = motion('hopBothLegs1hops'), motion('throwBasketball')
-    assert 0 < len(hop) < node.engine.merge_frames     # short: held back to be merged
-    probe.stream(np.vstack([hop, throw]))
-    assert probe.wait_for(lambda: node.stats.accepted == len(hop) + len(throw))
-    assert node.stats.segments == 0 and node.engine.holding   # the hop waits for the throw
-    client = probe.node.create_client(Trigger, 'recognizer/reset')
-    assert client.wait_for_service(timeout_sec=5.0)
-    future = client.call_async(Trigger.Request())
-    assert probe.wait_for(future.done)
-    # no one model explains a hop and a throw: both come out, in order; the reply names the
-    # segment the reset ended
-    assert probe.wait_for(lambda: len(probe.labels) == 2)
-    assert probe.labels == ['hopBothLegs1hops', 'throwBasketball']
-    assert future.result().success and 'throwBasketball' in future.result().message
-    assert not node.engine.holding and node.stats.segments == 2
+def test_reset_hands_out_a_held_short_segment_and_the_last_one(ros, tmp_path):
+    """A library whose switching record merges short segments (the default's may not)."""
+    from fhmm_ros.library import save_library
+    from fhmm_ros.nodes.recognizer import Recognizer
+    record = dict(LIB.records.get('recognition') or {})
+    record['segment_switching'] = {**record['segment_switching'], 'merge_s': 1.5,
+                                   'merge_nats': 8.0}
+    folder = save_library(tmp_path / 'lib', list(LIB), records={'recognition': record}).path
+    node = Recognizer(parameter_overrides=[
+        Parameter('models_dir', value=str(folder)), Parameter('mode', value='segment'),
+        Parameter('boundaries', value='switching'), Parameter('gap_s', value=30.0)])
+    probe = Probe(node)
+    try:
+        hop, throw = motion('hopBothLegs1hops'), motion('throwBasketball')
+        assert 0 < len(hop) < node.engine.merge_frames     # short: held back to be merged
+        probe.stream(np.vstack([hop, throw]))
+        assert probe.wait_for(lambda: node.stats.accepted == len(hop) + len(throw))
+        assert node.stats.segments == 0 and node.engine.holding   # the hop waits for the throw
+        client = probe.node.create_client(Trigger, 'recognizer/reset')
+        assert client.wait_for_service(timeout_sec=5.0)
+        future = client.call_async(Trigger.Request())
+        assert probe.wait_for(future.done)
+        # no one model explains a hop and a throw: both come out, in order; the reply names
+        # the segment the reset ended
+        assert probe.wait_for(lambda: len(probe.labels) == 2)
+        assert probe.labels == ['hopBothLegs1hops', 'throwBasketball']
+        assert future.result().success and 'throwBasketball' in future.result().message
+        assert not node.engine.holding and node.stats.segments == 2
+    finally:
+        probe.close()
+        node.destroy_node()
 
 
 @pytest.mark.parametrize('recognizer', [{'threshold': 1e6, 'publish_rate_hz': 0.0}],
