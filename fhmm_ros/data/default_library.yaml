@@ -77,6 +77,9 @@ recognition:
       # fold at the scale its inner folds pick for the joints alone: bd 0.35, bk 1, dg 2;
       # window results by the argmax, as --screen computes them)
       joints_alone: {take_right: 188, window_accuracy: 0.9225}
+      # the whole protocol again at seed 1 (its own fold libraries; inner picks bd 1.5, bk 0.35,
+      # dg 1.5); no whole run with the fitted variances at seed 1 exists (its screen: 93.2 %)
+      seed_1: {take_right: 188, window_accuracy: 0.9397, switching_segments: 179/183, continuous_accuracy: 0.9407}
     # the figures of session 19's calibration (the fitted variances), the same fold libraries
     before_variance_scale:
       window_accuracy: 0.9368

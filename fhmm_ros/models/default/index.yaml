@@ -76,6 +76,7 @@ recognition:
         bk: {takes: 65/65, window: 0.927, switching: 63/65}
         dg: {takes: 61/61, window: 0.962, switching: 55/55}
       joints_alone: {take_right: 188, window_accuracy: 0.9225}
+      seed_1: {take_right: 188, window_accuracy: 0.9397, switching_segments: 179/183, continuous_accuracy: 0.9407}
     before_variance_scale:
       window_accuracy: 0.9368
       window_right: 1838
