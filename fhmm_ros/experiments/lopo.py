@@ -670,9 +670,7 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     scores = np.concatenate([f['scores'] for f in folds])
     truth = np.concatenate([f['truth'] for f in folds])
     offsets = fit_offsets(scores, truth, normaliser)
-    windows = [counted_scores(run_stream(f['lib'], f['takes'], 'window', offsets, -math.inf,
-                                         window_s, seed, label_map=False), f['lib'].labels)
-               for f in folds]
+    windows = window_scores(folds, offsets, window_s, seed)
     window_map = choose_label_map(folds[0]['lib'].labels, windows) if label_map else None
     kept = window_map['map'] if window_map and window_map['kept'] else None
     window_best = np.concatenate([v[np.arange(len(v)), kept.winner(v)] if kept is not None
@@ -731,11 +729,16 @@ def crossfit_accuracy(folds, normaliser):
     return float(np.mean(cross)) if cross else math.nan
 
 
+def window_scores(folds, offsets, window_s=2.0, seed=0):
+    """Return each fold's counted window results as (scores (n, M), truth (n,)), no map."""
+    return [counted_scores(run_stream(f['lib'], f['takes'], 'window', offsets, -math.inf,
+                                      window_s, seed, label_map=False), f['lib'].labels)
+            for f in folds]
+
+
 def window_accuracy(folds, offsets, window_s=2.0, seed=0):
     """Return the folds' mean share of window results right (the scores' argmax)."""
-    windows = [counted_scores(run_stream(f['lib'], f['takes'], 'window', offsets, -math.inf,
-                                         window_s, seed, label_map=False), f['lib'].labels)
-               for f in folds]
+    windows = window_scores(folds, offsets, window_s, seed)
     return float(np.mean([np.mean(np.argmax(v, axis=1) == t) for v, t in windows]))
 
 
