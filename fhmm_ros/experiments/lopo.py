@@ -41,6 +41,7 @@ from fhmm_ros.core.tilt import is_tilt, WITHOUT_TILT
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
 from fhmm_ros.library.models import UNSCORED, VARIANCE_SCALE
+from fhmm_ros.training.mirror import check_labels as mirror_labels
 from fhmm_ros.training.tempo import check_speeds as tempo_speeds
 import numpy as np
 from scipy.optimize import minimize
@@ -118,10 +119,13 @@ class Settings:
     speeds: tuple = None           # EM also sees each take replayed at these speeds (tempo)
     tilt: float = None             # the body tilt channels, times this weight (None: not)
     unscored: tuple = None         # joints recognition leaves out (scored by the marginal)
+    mirror: tuple = None           # labels EM also sees mirrored left to right (mirror)
 
     def __post_init__(self):
         if self.speeds is not None:     # a list from JSON: one hashable, canonical tuple
             object.__setattr__(self, 'speeds', tempo_speeds(self.speeds))
+        if self.mirror is not None:
+            object.__setattr__(self, 'mirror', mirror_labels(self.mirror))
         if self.unscored is not None:
             object.__setattr__(self, 'unscored', check_unscored(self.unscored))
 
@@ -156,6 +160,8 @@ class Settings:
             name += ', tempos x' + '/'.join(f'{v:g}' for v in self.speeds)
         if self.tilt is not None:
             name += f', body tilt x{self.tilt:g}'
+        if self.mirror is not None:
+            name += ', mirrored ' + ','.join(self.mirror)
         if self.emission_dof is not None:
             name += f', Student-t {self.emission_dof:g}'
         if self.unscored is not None:
@@ -187,6 +193,10 @@ class Settings:
             del out['unscored']
         else:
             out['unscored'] = list(self.unscored)
+        if self.mirror is None:
+            del out['mirror']
+        else:
+            out['mirror'] = list(self.mirror)
         return out
 
     def training_record(self):
@@ -218,6 +228,8 @@ class Settings:
             args += ['--speeds'] + [f'{v:g}' for v in self.speeds]
         if self.tilt is not None:
             args += ['--body-tilt', f'{self.tilt:g}']
+        if self.mirror is not None:
+            args += ['--mirror'] + list(self.mirror)
         if self.kind == 'fhmm':
             args[2:2] = ['--chains', str(self.chains)]
         return args
@@ -225,7 +237,10 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', then +v4[x0.1] +t5 +d7 +r +seg +x0.8,1.25 +b2.
+    Parse a setting: 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', then options (+v4 ... +uJOINT).
+
+    The options, in this order: +v4[x0.1] +t5 +d7 +r +seg +x0.8,1.25 +b2 +mLABEL,LABEL
+    +uJOINT,JOINT.
 
     Iterations and seed come from the caller; @FLOORrFRACTION floors each feature's variance
     at FRACTION x its variance over the training frames, never below FLOOR (a tiny FLOOR, e.g.
@@ -238,19 +253,22 @@ def parse_settings(text):
     (fhmm_ros.training.recentre); +seg starts EM from equal runs of each take instead of at
     random (GaussianHMM init 'segments'); +xS1,S2,... also trains on every take replayed at
     those speed factors (fhmm_ros.training.tempo); +bWEIGHT adds the body tilt channels
-    (fhmm_ros.core.tilt), times WEIGHT, to what the models observe; +uJOINT,JOINT,...
+    (fhmm_ros.core.tilt), times WEIGHT, to what the models observe; +mLABEL,LABEL,... also
+    trains those classes on their takes mirrored left to right (fhmm_ros.training.mirror);
+    +uJOINT,JOINT,...
     leaves those joints out of recognition's scores (the models' exact marginal over the
     others: Library.recognition_view), training unchanged.
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)(?:r([0-9.eE-]+))?'
                          r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
                          r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?(?:\+x([0-9.,eE]+))?'
-                         r'(?:\+b([0-9.eE]+))?(?:\+u([A-Za-z0-9_,]+))?', text.strip())
+                         r'(?:\+b([0-9.eE]+))?(?:\+m([A-Za-z0-9_,]+))?'
+                         r'(?:\+u([A-Za-z0-9_,]+))?', text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
     (kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg, speeds,
-     tilt, unscored) = match.groups()
+     tilt, mirror, unscored) = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
@@ -277,6 +295,11 @@ def parse_settings(text):
         if not float(tilt) > 0:
             raise ValueError(f'setting {text!r}: the tilt weight must be positive')
         out['tilt'] = float(tilt)
+    if mirror is not None:
+        try:
+            out['mirror'] = mirror_labels(mirror.split(','))
+        except ValueError as exc:
+            raise ValueError(f'setting {text!r}: {exc}') from None
     if unscored is not None:
         try:
             out['unscored'] = check_unscored(unscored.split(','))
@@ -381,7 +404,7 @@ def train_models(takes, settings, out, jobs=1):
         recentre_by=PERFORMER.pattern if settings.recentre else None,
         init=None if settings.init == 'random' else settings.init,
         min_covar_relative=settings.floor_relative, speeds=settings.speeds,
-        data_name='HDM05 (LOPO fold)',
+        mirror=settings.mirror, data_name='HDM05 (LOPO fold)',
         description=f'LOPO fold library: {settings.name}, performers '
         f'{", ".join(performers(takes))}')
 
@@ -1269,6 +1292,11 @@ def check_trained_as(lib, settings):
         if (None if speeds is None else tempo_speeds(speeds)) != settings.speeds:
             raise ValueError(f'{lib.path}: model {m.label!r} was trained at speeds {speeds} '
                              f'(tempo), unlike the calibrated {settings.name}')
+        mirrored = bool(m.provenance.get('mirrored'))
+        if mirrored != (settings.mirror is not None and m.label in settings.mirror):
+            state = 'was' if mirrored else 'was not'
+            raise ValueError(f'{lib.path}: model {m.label!r} {state} trained on mirrored takes '
+                             f'(training.mirror), unlike the calibrated {settings.name}')
         if m.features != settings.features or lib.observes_tilt != (settings.tilt is not None):
             raise ValueError(f'{lib.path}: model {m.label!r} observes '
                              f'{m.features.describe()} (body tilt: {lib.observes_tilt}), '

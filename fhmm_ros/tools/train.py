@@ -77,6 +77,10 @@ def parser():
                    help='also train on every take replayed at these speed factors, e.g. '
                    '0.8 1.25 (a new performer may move faster or slower than the takes); '
                    'see docs/training.md')
+    p.add_argument('--mirror', nargs='+', default=None, metavar='LABEL',
+                   help='also train these classes on their takes mirrored left to right '
+                   '(for tasks that name no side, e.g. lieDownFloor, not depositFloorR: a new '
+                   'performer may lead with the other side); see docs/training.md')
     p.add_argument('--velocity-span', type=int, default=0, metavar='FRAMES',
                    help='also observe each joint velocity, a causal difference over FRAMES '
                    'frames (default 0: positions only; the default library uses 4)')
@@ -167,7 +171,7 @@ def _train(args, runner):
                                states_per_s=args.states_per_second,
                                recentre_by=args.recentre_by, init=args.init,
                                min_covar_relative=args.min_covar_relative,
-                               speeds=args.speeds, **common)
+                               speeds=args.speeds, mirror=args.mirror, **common)
 
 
 def main(argv=None):
@@ -184,6 +188,8 @@ def main(argv=None):
         if args.speeds is not None:
             parser().error('--speeds trains a whole library; --add trains the new class at '
                            'the speeds the library records')
+        if args.mirror is not None:
+            parser().error('--mirror trains a whole library; --add does not mirror')
         return adapt.run(args.models, args.bag, args.label, iterations=args.iterations,
                          tol=args.tol, seed=args.seed, distance_samples=args.distance_samples,
                          licence=args.licence, short_takes=args.short_takes, quiet=args.quiet)
@@ -202,6 +208,8 @@ def main(argv=None):
                        '--hybrid)')
     if args.speeds is not None and (args.select or args.hybrid):
         parser().error('--speeds trains a plain library (not --select or --hybrid)')
+    if args.mirror is not None and (args.select or args.hybrid):
+        parser().error('--mirror trains a plain library (not --select or --hybrid)')
     if args.recentre_by and (args.select or args.hybrid):
         parser().error('--recentre-by trains a plain library (not --select or --hybrid)')
     try:

@@ -17,7 +17,8 @@ from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.topology import min_frames
 from fhmm_ros.library import MotionModel, save_library
 from fhmm_ros.library.storage import MAX_CHAIN_STATES, MAX_JOINT_STATES
-from fhmm_ros.training import hybrid, recentre, tempo
+from fhmm_ros.mocap.robot import load_robot
+from fhmm_ros.training import hybrid, mirror as mirroring, recentre, tempo
 from fhmm_ros.training.data import (group_function, observations, prepare, sequences_of,
                                     TrainingError, with_tilt)
 from fhmm_ros.training.fit import (DEFAULT_CANDIDATES, fit_task, model_of, parse_specs,
@@ -94,7 +95,8 @@ def train_with_settings(data, out, settings, jobs=1, progress=True, attribution=
         short_takes=s['short_takes'], min_covar=s.get('min_covar'),
         features=features_of(s), emission=emission_of(s), states_per_s=s.get('states_per_s'),
         recentre_by=s.get('recentre_by'), init=s.get('init'),
-        min_covar_relative=s.get('min_covar_relative'), speeds=s.get('speeds'))
+        min_covar_relative=s.get('min_covar_relative'), speeds=s.get('speeds'),
+        mirror=s.get('mirror'))
 
 
 def emission_of(settings):
@@ -135,7 +137,7 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
                   licence='unspecified', attribution=None, progress=True, description=None,
                   short_takes='error', min_covar=None, features=None,
                   emission=None, states_per_s=None, recentre_by=None, init=None,
-                  min_covar_relative=None, speeds=None):
+                  min_covar_relative=None, speeds=None, mirror=None):
     """
     Train one model per label of data {label: [(take name, Motion)]}; save it to `out`.
 
@@ -156,9 +158,17 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     each model's provenance then records the floors as its 'min_covar' list. speeds: EM also
     sees every chosen take replayed at each of these speed factors (training.tempo; recorded
     per model as 'speeds'; the provenance's takes, durations and end states stay the takes').
+    mirror: labels whose takes EM also sees mirrored left to right, before any tempo
+    (training.mirror; the robot's axes give the signs; recorded per model as 'mirrored').
     """
     if speeds is not None:
         speeds = tempo.check_speeds(speeds)
+    if mirror is not None:
+        mirror = mirroring.check_labels(mirror)
+        missing = sorted(set(mirror) - set(data))
+        if missing:
+            raise TrainingError(f'mirror: no takes of {missing} to mirror (labels: '
+                                f'{sorted(data)})')
     if init is not None and init not in GaussianHMM.INITS:
         raise TrainingError(f'init must be one of {GaussianHMM.INITS}, got {init!r}')
     features = features or FeatureMap()
@@ -193,11 +203,14 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
     if len(rates) != 1:
         raise TrainingError(f'takes come at different rates {sorted(rates)}')
     rate = rates.pop()
+    seen = chosen
+    if mirror is not None:
+        robot = load_robot()
+        seen = {label: mirroring.with_mirrors(items, robot) if label in mirror else items
+                for label, items in seen.items()}
     if speeds is not None:
         seen = {label: tempo.with_tempos(items, speeds, min_frames(sizes[label], topology))
-                for label, items in chosen.items()}
-    else:
-        seen = chosen
+                for label, items in seen.items()}
     sequences = sequences_of(seen, features)
     if min_covar_relative is not None:
         floor = relative_floor([X for seqs in sequences.values() for X in seqs],
@@ -225,6 +238,8 @@ def train_library(data, out, kind='fhmm', chains=2, states=15, topology='left-to
             provenance['states_per_s'] = float(states_per_s)
         if speeds is not None:
             provenance['speeds'] = list(speeds)
+        if mirror is not None and label in mirror:
+            provenance['mirrored'] = True
         if recentre_by:
             provenance['recentred_by'] = str(recentre_by)
         if init is not None:                 # the start kept: random after a failed one
