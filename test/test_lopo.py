@@ -65,7 +65,8 @@ def test_velocity_settings_parse_name_and_keep_old_cache_keys():
                               if 'velocity' not in k and k not in ('emission_dof', 'states_per_s',
                                                                    'recentre', 'init',
                                                                    'floor_relative', 'speeds',
-                                                                   'tilt', 'unscored')}
+                                                                   'tilt', 'unscored',
+                                                                   'mirror')}
     takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
     assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
     with pytest.raises(ValueError):

@@ -1,6 +1,7 @@
 """Training takes mirrored left to right (training.mirror, train --mirror, LOPO +m)."""
 import dataclasses
 
+from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library import load_library
@@ -123,3 +124,21 @@ def test_lopo_setting_train_tool_and_calibration_check(tmp_path, capsys):
         lopo.check_trained_as(lib, dataclasses.replace(small, mirror=None))
     assert lopo.fingerprint(small, takes) != lopo.fingerprint(
         dataclasses.replace(small, mirror=None), takes)
+
+
+def test_a_model_trained_on_mirrored_takes_is_the_mirror_image_of_the_takes_model(tmp_path):
+    # EM from equal runs, one floor for every column: training commutes with the mirror, so
+    # its mirror image (columns swapped, signs flipped; velocities alike) needs no training
+    data = {'squat': [take(f's{k}', 40 + 5 * k, phase=k) for k in range(3)]}
+    robot = load_robot()
+    kwargs = {'kind': 'hmm', 'states': 5, 'iterations': 6, 'progress': False,
+              'min_covar': 1e-3, 'init': 'segments', 'features': FeatureMap(4, 0.2)}
+    lib = build.train_library(data, tmp_path / 'takes', **kwargs)
+    flipped = {'squat': [(n, mirror.mirrored(m, robot)) for n, m in data['squat']]}
+    twin = build.train_library(flipped, tmp_path / 'mirrored', **kwargs)
+    source, sign = mirror.mirror_plan(LEGS, robot)
+    cols, signs = np.concatenate([source, source + len(LEGS)]), np.tile(sign, 2)
+    a, b = lib['squat'].model, twin['squat'].model
+    np.testing.assert_allclose(b.means_, a.means_[:, cols] * signs, atol=1e-9)
+    np.testing.assert_allclose(b.covars_, a.covars_[:, cols], rtol=1e-7, atol=1e-12)
+    np.testing.assert_allclose(b.transmat_, a.transmat_, atol=1e-9)
