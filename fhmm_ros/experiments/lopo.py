@@ -688,12 +688,11 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
     value is calibrated on the folds' libraries scaled by it; 'variance_scale_value': the
     figure of each factor tried.
     """
-    variance_scale, variance_value = choose_variance_scale(folds, normaliser, window_s, seed)
-    folds = [scaled_fold(f, variance_scale) for f in folds]
+    kept_streams = {}
+    variance_scale, variance_value = choose_variance_scale(folds, normaliser, window_s, seed,
+                                                           keep=kept_streams)
+    folds, offsets, windows = kept_streams[variance_scale]
     scores = np.concatenate([f['scores'] for f in folds])
-    truth = np.concatenate([f['truth'] for f in folds])
-    offsets = fit_offsets(scores, truth, normaliser)
-    windows = window_scores(folds, offsets, window_s, seed)
     window_map = choose_label_map(folds[0]['lib'].labels, windows) if label_map else None
     kept = window_map['map'] if window_map and window_map['kept'] else None
     window_best = np.concatenate([v[np.arange(len(v)), kept.winner(v)] if kept is not None
@@ -717,8 +716,7 @@ def calibrate(folds, normaliser, window_s=2.0, seed=0, jobs=1, label_map=False):
             'variance_scale': variance_scale, 'variance_scale_value': variance_value,
             'window_map': kept, 'window_map_figures': window_map and {
                 k: v for k, v in window_map.items() if k != 'map'},
-            'window_accuracy': float(np.mean([np.mean(np.argmax(v, axis=1) == t)
-                                              for v, t in windows])),
+            'window_accuracy': window_share(windows),
             'continuous': continuous,
             'segment_switching': switching, 'segment_switching_value': switching_value,
             'threshold': {'segment': _threshold(seg_best), 'window': _threshold(window_best),
@@ -759,13 +757,12 @@ def window_scores(folds, offsets, window_s=2.0, seed=0):
             for f in folds]
 
 
-def window_accuracy(folds, offsets, window_s=2.0, seed=0):
-    """Return the folds' mean share of window results right (the scores' argmax)."""
-    windows = window_scores(folds, offsets, window_s, seed)
+def window_share(windows):
+    """Return the folds' mean share of window results right (window_scores; their argmax)."""
     return float(np.mean([np.mean(np.argmax(v, axis=1) == t) for v, t in windows]))
 
 
-def choose_variance_scale(folds, normaliser, window_s=2.0, seed=0, grid=None):
+def choose_variance_scale(folds, normaliser, window_s=2.0, seed=0, grid=None, keep=None):
     """
     Return (factor, {factor: {'take_accuracy', 'window_accuracy'}}): the best variance scale.
 
@@ -773,9 +770,11 @@ def choose_variance_scale(folds, normaliser, window_s=2.0, seed=0, grid=None):
     offsets cross-fitted (crossfit_accuracy; with one fold, offsets fitted on it) and their
     share of window results right, the window streams calibrated by offsets fitted on every
     fold. grid: the factors tried (None: VARIANCE_GRID); ties keep the first (VARIANCE_GRID's
-    1: the fitted variances).
+    1: the fitted variances). keep: a dict that receives, under the chosen factor, (the scaled
+    folds, their offsets, their window_scores), so a caller calibrating at it streams nothing
+    twice.
     """
-    values = {}
+    values, made = {}, {}
     for factor in VARIANCE_GRID if grid is None else grid:
         scaled = [scaled_fold(f, factor) for f in folds]
         scores = np.concatenate([f['scores'] for f in scaled])
@@ -783,10 +782,15 @@ def choose_variance_scale(folds, normaliser, window_s=2.0, seed=0, grid=None):
         offsets = fit_offsets(scores, truth, normaliser)
         take = (crossfit_accuracy(scaled, normaliser) if len(folds) > 1
                 else _accuracy(scores, truth, offsets))
-        values[float(factor)] = {'take_accuracy': take, 'window_accuracy': window_accuracy(
-            scaled, offsets, window_s, seed)}
+        windows = window_scores(scaled, offsets, window_s, seed)
+        values[float(factor)] = {'take_accuracy': take, 'window_accuracy': window_share(windows)}
+        if keep is not None:
+            made[float(factor)] = (scaled, offsets, windows)
     sums = {k: sum(v.values()) for k, v in values.items()}
-    return next(k for k, v in sums.items() if v == max(sums.values())), values
+    best = next(k for k, v in sums.items() if v == max(sums.values()))
+    if keep is not None:
+        keep[best] = made[best]
+    return best, values
 
 
 def choose_label_map(labels, windows, penalties=MAP_PENALTIES):
