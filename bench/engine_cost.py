@@ -15,6 +15,8 @@ column the median over rounds of its time / window mode's time in the same round
 --models LIB times another library
 (e.g. one with HMM-15 models) beside the default one. Libraries are timed as the recognizer
 scores them (Library.recognition_view: without joints their record leaves unscored).
+--either-side LABEL ... also times the default library with those classes scored led with
+either side (Library.with_either_side: each model and its mirror image, twice its states).
 --hdm05 ROOT streams real takes instead of the random walk: one performer's (--performer)
 HDM05 takes back to back in the LOPO protocol's shuffled order, with the body tilt for the
 libraries that observe it, the first --frames of them. On such a stream the switching
@@ -22,7 +24,7 @@ boundaries cut often and segment mode holds short segments back to merge them (i
 shows beside 'switching, no merge'), which a random walk rarely makes it do.
 Prints µs per frame and the ratio.
 Usage: python bench/engine_cost.py [--frames 1500] [--repeat 3] [--baseline 694d9ea]
-[--models DIR ...] [--hdm05 ../shared/data/hdm05 [--performer bk]]
+[--models DIR ...] [--either-side LABEL ...] [--hdm05 ../shared/data/hdm05 [--performer bk]]
 """
 import argparse
 import importlib.util
@@ -104,6 +106,8 @@ def main(argv=None):
     p.add_argument('--hdm05', type=pathlib.Path, default=None,
                    help='stream HDM05 takes from this folder instead of a random walk')
     p.add_argument('--performer', default='bk', help='--hdm05: whose takes (default bk)')
+    p.add_argument('--either-side', nargs='+', default=None, metavar='LABEL',
+                   help='also time the default library with these classes led with either side')
     args = p.parse_args(argv)
 
     def make_stream(lib):
@@ -125,10 +129,14 @@ def main(argv=None):
           f'{"vs window here":>15}')
     print(f'{"default at baseline (baseline engine)":<40} {"window 2 s":<28} {base_us:9.1f} '
           f'{1.0:18.2f}x')
-    for folder in [None] + list(args.models):
-        lib = load_library(folder).recognition_view()    # the channels the recognizer scores
+    libraries = [('default', load_library().recognition_view())]   # as the recognizer scores
+    if args.either_side:
+        libraries.append(('default, either side',
+                          libraries[0][1].with_either_side(args.either_side)))
+    libraries += [(pathlib.Path(folder).name, load_library(folder).recognition_view())
+                  for folder in args.models]
+    for name, lib in libraries:
         X = make_stream(lib)
-        name = 'default' if folder is None else pathlib.Path(folder).name
         record = lib.records.get(current.RECORD) or {}
         w = float(record.get('window_s', 2.0))
         scales = record.get('window_scales') or [1.0]     # the engine takes the record's
@@ -153,7 +161,7 @@ def main(argv=None):
             us = min(times)
             ratio = float(np.median(np.array(times) / here))
             print(f'{name:<40} {label:<28} {us:9.1f} {us / base_us:18.2f}x {ratio:14.2f}x')
-        if folder is None:
+        if name == 'default':
             seg = per_frame(lambda: old.StreamRecognizer(base_lib, mode='segment'), X0,
                             base_lib.rate_hz, False) * 1e6
             print(f'{"default at baseline (baseline engine)":<40} {"segment, gap":<28} '

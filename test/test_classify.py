@@ -69,3 +69,22 @@ def test_module_runs_as_a_program(hdm05_root, tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)['label'] == take.parent.name
+
+
+def test_either_side_scores_listed_classes_by_the_model_and_its_mirror_image(hdm05_root, capsys):
+    take = hdm05_root / 'lieDownFloor' / sorted(
+        p.name for p in (hdm05_root / 'lieDownFloor').glob('*.amc'))[0]
+    assert classify.main([str(take), '--either-side', 'lieDownFloor', 'squat1Reps']) == 0
+    both = json.loads(capsys.readouterr().out)['log_likelihoods']
+    assert classify.main([str(take), '--either-side', 'none']) == 0
+    plain = json.loads(capsys.readouterr().out)['log_likelihoods']
+    lib = load_library().recognition_view().with_either_side(['lieDownFloor', 'squat1Reps'])
+    motion = load_motion(take, tilt=lib.observes_tilt)
+    X = lib.observations(np.asarray(motion.positions)[:, lib.columns(motion.joint_names)])
+    for label in ('lieDownFloor', 'squat1Reps'):
+        assert both[label] == pytest.approx(lib[label].score(X) / len(X))
+        assert both[label] >= plain[label] - np.log(2) / len(X) - 1e-9   # the mixture's floor
+    assert {k: v for k, v in both.items() if k not in ('lieDownFloor', 'squat1Reps')} == {
+        k: v for k, v in plain.items() if k not in ('lieDownFloor', 'squat1Reps')}
+    assert classify.main([str(take), '--either-side', 'squatTypo']) == 1
+    assert "no models labelled ['squatTypo']" in capsys.readouterr().err

@@ -66,7 +66,7 @@ def test_velocity_settings_parse_name_and_keep_old_cache_keys():
                                                                    'recentre', 'init',
                                                                    'floor_relative', 'speeds',
                                                                    'tilt', 'unscored',
-                                                                   'mirror')}
+                                                                   'mirror', 'either_side')}
     takes = [('a', 'HDM_bd_a_1', 'bd', np.zeros((3, 2)), None)]
     assert lopo.fingerprint(plain, takes) != lopo.fingerprint(v, takes)
     with pytest.raises(ValueError):

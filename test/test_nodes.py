@@ -510,3 +510,27 @@ def test_joints_a_library_leaves_unscored_need_not_be_streamed(ros, tmp_path):
     finally:
         probe.close()
         node.destroy_node()
+
+
+@pytest.mark.parametrize('recognizer', [{'publish_rate_hz': 0.0, 'threshold': -1e6,
+                                         'either_side': ['squat1Reps', 'lieDownFloor']}],
+                         indirect=True)
+def test_either_side_recognises_the_mirror_image_of_a_listed_class(recognizer):
+    from fhmm_ros.mocap.sides import mirror_plan
+    node, probe = recognizer
+    assert node.library['squat1Reps'].states == 2 * LIB['squat1Reps'].states
+    assert node.library['kickLFront1Reps'].states == LIB['kickLFront1Reps'].states
+    source, sign = mirror_plan(LIB.joint_names, ROBOT)
+    X = motion('squat1Reps')[:, source] * sign        # the squat led with the other side
+    probe.stream(X)
+    assert probe.wait_for(lambda: node.stats.received == len(X))
+    assert probe.wait_for(lambda: len(probe.labels) >= len(X) - node.engine.min_frames)
+    assert node.stats.rejected == 0 and probe.labels[-1] == 'squat1Reps'
+
+
+def test_either_side_naming_no_model_stops_the_node_with_a_clear_error():
+    proc = subprocess.run([sys.executable, '-m', 'fhmm_ros.nodes.recognizer', '--ros-args',
+                           '-p', 'either_side:=[squatTypo]'], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 1
+    assert "no models labelled ['squatTypo']" in proc.stderr and 'Traceback' not in proc.stderr

@@ -5,7 +5,7 @@ from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library import load_library
-from fhmm_ros.mocap import Motion
+from fhmm_ros.mocap import Motion, sides
 from fhmm_ros.mocap.robot import load_robot
 from fhmm_ros.tools import train
 from fhmm_ros.training import build, mirror
@@ -34,10 +34,10 @@ def test_a_mirrored_pose_puts_every_body_where_its_partner_was_reflected():
     q = rng.uniform(np.maximum(robot.lower, -1.2), np.minimum(robot.upper, 1.2), (16, 20))
     rot, pos = tree.forward(q)
     mrot, mpos = tree.forward(q[:, source] * sign)
-    R = mirror.REFLECT
+    R = sides.REFLECT
     lopsided = []
     for j, name in enumerate(robot.joint_names):
-        p = robot.joint_names.index(mirror.partner_of(name))
+        p = robot.joint_names.index(sides.partner_of(name))
         np.testing.assert_allclose(mrot[:, j], R @ rot[:, p] @ R, atol=1e-12)
         if np.allclose(tree.offsets[j], R @ tree.offsets[p]):
             np.testing.assert_allclose(mpos[:, j], pos[:, p] @ R, atol=1e-12)

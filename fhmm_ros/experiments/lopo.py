@@ -40,7 +40,7 @@ from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.tilt import is_tilt, WITHOUT_TILT
 from fhmm_ros.experiments import provenance
 from fhmm_ros.library import load_library
-from fhmm_ros.library.models import UNSCORED, VARIANCE_SCALE
+from fhmm_ros.library.models import EITHER_SIDE, UNSCORED, VARIANCE_SCALE
 from fhmm_ros.training.mirror import check_labels as mirror_labels
 from fhmm_ros.training.tempo import check_speeds as tempo_speeds
 import numpy as np
@@ -120,6 +120,7 @@ class Settings:
     tilt: float = None             # the body tilt channels, times this weight (None: not)
     unscored: tuple = None         # joints recognition leaves out (scored by the marginal)
     mirror: tuple = None           # labels EM also sees mirrored left to right (mirror)
+    either_side: tuple = None      # labels recognition scores led with either side
 
     def __post_init__(self):
         if self.speeds is not None:     # a list from JSON: one hashable, canonical tuple
@@ -128,6 +129,11 @@ class Settings:
             object.__setattr__(self, 'mirror', mirror_labels(self.mirror))
         if self.unscored is not None:
             object.__setattr__(self, 'unscored', check_unscored(self.unscored))
+        if self.either_side is not None:
+            object.__setattr__(self, 'either_side', check_either_side(self.either_side))
+            if self.kind != 'hmm':
+                raise ValueError('either side: a mixture of two factorial models is not '
+                                 f'factorial; {self.kind} cannot be scored so (use hmm)')
 
     @property
     def emission(self):
@@ -166,6 +172,8 @@ class Settings:
             name += f', Student-t {self.emission_dof:g}'
         if self.unscored is not None:
             name += ', not scoring ' + ','.join(self.unscored)
+        if self.either_side is not None:
+            name += ', either side ' + ','.join(self.either_side)
         return name
 
     def record(self):
@@ -197,13 +205,18 @@ class Settings:
             del out['mirror']
         else:
             out['mirror'] = list(self.mirror)
+        if self.either_side is None:
+            del out['either_side']
+        else:
+            out['either_side'] = list(self.either_side)
         return out
 
     def training_record(self):
-        """Return what training depends on (record() less the emission and unscored joints)."""
+        """Return what training depends on (record() less how recognition scores)."""
         out = self.record()
         out.pop('emission_dof', None)
         out.pop('unscored', None)
+        out.pop('either_side', None)
         return out
 
     def train_arguments(self):
@@ -237,10 +250,10 @@ class Settings:
 
 def parse_settings(text):
     """
-    Parse a setting: 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', then options (+v4 ... +uJOINT).
+    Parse a setting: 'fhmm:2x15@0.03' or 'hmm:15@0.1[r0.25]', then options (+v4 ... +eLABEL).
 
     The options, in this order: +v4[x0.1] +t5 +d7 +r +seg +x0.8,1.25 +b2 +mLABEL,LABEL
-    +uJOINT,JOINT.
+    +uJOINT,JOINT +eLABEL,LABEL.
 
     Iterations and seed come from the caller; @FLOORrFRACTION floors each feature's variance
     at FRACTION x its variance over the training frames, never below FLOOR (a tiny FLOOR, e.g.
@@ -257,18 +270,20 @@ def parse_settings(text):
     trains those classes on their takes mirrored left to right (fhmm_ros.training.mirror);
     +uJOINT,JOINT,...
     leaves those joints out of recognition's scores (the models' exact marginal over the
-    others: Library.recognition_view), training unchanged.
+    others: Library.recognition_view), training unchanged; +eLABEL,LABEL,... scores those
+    classes led with either side (each HMM and its mirror image: Library.with_either_side),
+    training unchanged.
     """
     match = re.fullmatch(r'(fhmm|hmm):(?:(\d+)x)?(\d+)@([0-9.eE-]+)(?:r([0-9.eE-]+))?'
                          r'(?:\+v(\d+)(?:x([0-9.eE-]+))?)?(?:\+t([0-9.eE]+))?'
                          r'(?:\+d([0-9.eE]+))?(\+r)?(\+seg)?(?:\+x([0-9.,eE]+))?'
                          r'(?:\+b([0-9.eE]+))?(?:\+m([A-Za-z0-9_,]+))?'
-                         r'(?:\+u([A-Za-z0-9_,]+))?', text.strip())
+                         r'(?:\+u([A-Za-z0-9_,]+))?(?:\+e([A-Za-z0-9_,]+))?', text.strip())
     if not match:
         raise ValueError(f'setting {text!r}: expected e.g. fhmm:2x15@0.03, hmm:15@0.1 or '
                          'hmm:20@0.03+v4')
     (kind, chains, states, floor, relative, span, weight, dof, per_s, recentre, seg, speeds,
-     tilt, mirror, unscored) = match.groups()
+     tilt, mirror, unscored, sided) = match.groups()
     if kind == 'fhmm' and chains is None:
         raise ValueError(f'setting {text!r}: an fhmm needs CHAINSxSTATES')
     out = {'kind': kind, 'chains': int(chains or 1), 'states': int(states),
@@ -305,6 +320,11 @@ def parse_settings(text):
             out['unscored'] = check_unscored(unscored.split(','))
         except ValueError as exc:
             raise ValueError(f'setting {text!r}: {exc}') from None
+    if sided is not None:
+        try:
+            out['either_side'] = check_either_side(sided.split(','))
+        except ValueError as exc:
+            raise ValueError(f'setting {text!r}: {exc}') from None
     return out
 
 
@@ -318,6 +338,14 @@ def check_unscored(names):
         raise ValueError(f'unscored joints: {tilted} are tilt channels (a setting without +b '
                          'does not observe them)')
     return names
+
+
+def check_either_side(labels):
+    """Return labels to score led with either side as a sorted, unique tuple; ValueError if bad."""
+    try:
+        return mirror_labels(labels)
+    except ValueError:
+        raise ValueError(f'either side: expected class labels, got {list(labels)!r}') from None
 
 
 # -- data -------------------------------------------------------------------------------------
@@ -435,10 +463,10 @@ def fold_library(takes, settings, cache, jobs=1):
     Return the library trained on takes with settings, from the cache when it is there.
 
     Fold libraries are cached as trained (their frames scored as Gaussians); the settings'
-    emission and unscored joints are applied on loading (the returned library scores the
-    models' marginal without those joints: scored_takes gives it their columns), so settings
-    differing only in them share one training. A cached library trained by other code is
-    retrained (see FoldCache).
+    emission, either-side labels and unscored joints are applied on loading (the returned
+    library scores the models' marginal without those joints: scored_takes gives it their
+    columns), so settings differing only in them share one training. A cached library
+    trained by other code is retrained (see FoldCache).
     """
     folder = pathlib.Path(cache) / f'{settings.kind}-{fingerprint(settings, takes)}'
     code = provenance.training_code()
@@ -451,10 +479,12 @@ def fold_library(takes, settings, cache, jobs=1):
         lib = load_library(folder)
     else:
         lib = train_models(takes, dataclasses.replace(settings, emission_dof=None,
-                                                      unscored=None), folder, jobs=jobs)
+                                                      unscored=None, either_side=None),
+                           folder, jobs=jobs)
         stamp.write_text(code + '\n', encoding='utf-8')
-    return lib.scored_by(settings.emission).without_joints(settings.unscored or (),
-                                                           f'{settings.name}: unscored')
+    return (lib.scored_by(settings.emission)
+            .with_either_side(settings.either_side or (), field=f'{settings.name}: either side')
+            .without_joints(settings.unscored or (), f'{settings.name}: unscored'))
 
 
 def scored_takes(lib, takes):
@@ -1230,7 +1260,9 @@ def default_calibration(takes, settings, normaliser, cache, jobs=1, window_s=2.0
             'thresholds from the held-out scores of the folds trained on all but one '
             'performer',
             'train_arguments': settings.train_arguments(),
-            **({} if settings.unscored is None else {UNSCORED: list(settings.unscored)})}
+            **({} if settings.unscored is None else {UNSCORED: list(settings.unscored)}),
+            **({} if settings.either_side is None
+               else {EITHER_SIDE: list(settings.either_side)})}
 
 
 def joints_alone(fold):

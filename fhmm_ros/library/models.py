@@ -9,18 +9,24 @@ import math
 import pathlib
 
 from fhmm_ros.core import FactorialHMM
+from fhmm_ros.core.durations import stored_or_final_end_weights
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.marginal import marginal
+from fhmm_ros.core.reflection import either_side, either_side_end_states
 from fhmm_ros.core.scoring import Emission
 from fhmm_ros.core.tilt import is_tilt, joint_channels, tilt_columns, WITHOUT_TILT
 from fhmm_ros.core.widths import check_factor, scaled_variances
 from fhmm_ros.library.errors import LibraryError
+from fhmm_ros.mocap.robot import load_robot
+from fhmm_ros.mocap.sides import mirror_plan, SideError
 import numpy as np
 
 RECOGNITION = 'recognition'    # the index record of the recognizer's calibration (core.engine)
 UNSCORED = 'unscored'          # in it: joints recognition leaves out (recognition_view)
 VARIANCE_SCALE = 'variance_scale'   # in it: the factor recognition scales variances by
 SCALED = 'variances_scaled_by'      # records of a view whose variances are scaled (not saved)
+EITHER_SIDE = 'either_side'    # in it: labels recognised led with either side (with_either_side)
+BRANCHED = 'either_side_of'    # records of a view whose models of these labels have two sides
 
 
 @dataclass(frozen=True, eq=False)
@@ -189,23 +195,30 @@ class Library:
 
     def recognition_view(self):
         """
-        Return the library as recognition scores it: without its record's unscored joints.
+        Return the library as recognition scores it: its record's either-side and unscored.
 
-        A library whose recognition record lists joints under UNSCORED (chosen by LOPO:
-        joints that tell performers apart more than motions) is scored by its models' exact
-        marginal over the other channels; that record, calibrated on the marginal, is kept
-        whole (its joints-alone part included). Its VARIANCE_SCALE, if any (chosen by LOPO),
-        scales every variance (with_variance_scale); a marginal of the view (a stream without
-        the tilt) takes the scale of the record it gets. Generation uses the library itself.
-        Without either, or when both are applied already: the library itself.
+        A library whose recognition record lists labels under EITHER_SIDE has those models
+        scored led with either side (with_either_side). One listing joints under UNSCORED
+        (chosen by LOPO: joints that tell performers apart more than motions) is scored by
+        its models' exact marginal over the other channels; that record, calibrated on the
+        view, is kept whole (its joints-alone part included). Its VARIANCE_SCALE, if any
+        (chosen by LOPO), scales every variance (with_variance_scale); a marginal of the view
+        (a stream without the tilt) takes the scale of the record it gets. Generation uses
+        the library itself. Without any of them, or when all are applied already: the
+        library itself.
         """
         record = self.records.get(RECOGNITION) or {}
         listed = record.get(UNSCORED) or ()
         if not isinstance(listed, (list, tuple)) or not all(isinstance(n, str) for n in listed):
             raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
                                f'expected a list of joint names, got {listed!r}')
+        sided = record.get(EITHER_SIDE) or ()
+        if not isinstance(sided, (list, tuple)) or not all(isinstance(n, str) for n in sided):
+            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{EITHER_SIDE}',
+                               f'expected a list of model labels, got {sided!r}')
+        base = self.with_either_side(sided, field=f'{RECOGNITION}.{EITHER_SIDE}')
         gone = set(self.records.get('marginal_of') or ())     # already left out: a view
-        view = self.without_joints([n for n in listed if n not in gone],
+        view = base.without_joints([n for n in listed if n not in gone],
                                    f'{RECOGNITION}.{UNSCORED}')
         if view is not self:
             view = Library(view.models, path=self.path, attribution=self.attribution,
@@ -214,6 +227,65 @@ class Library:
         if SCALED in view.records or not (VARIANCE_SCALE in record or VARIANCE_SCALE in alone):
             return view
         return view.with_variance_scale(view.recorded_variance_scale())
+
+    def recognising_either_side(self, labels):
+        """
+        Return the library whose recognition record lists `labels` under EITHER_SIDE.
+
+        The record's own list, if any, is replaced (an empty one: none); recognition_view
+        then applies it. Its thresholds stay as calibrated (on the models scored with the
+        record's list).
+        """
+        record = dict(self.records.get(RECOGNITION) or {})
+        record[EITHER_SIDE] = sorted({str(v) for v in labels})
+        return Library(self.models, path=self.path, attribution=self.attribution,
+                       records={**self.records, RECOGNITION: record})
+
+    def with_either_side(self, labels, robot=None, field=EITHER_SIDE):
+        """
+        Return the library recognising the motions of `labels` led with either side.
+
+        Each such HMM scores a stream as the mixture, half each, of itself and its mirror
+        image in the body's sagittal plane (core.reflection.either_side: exact, twice the
+        states), for a class whose task names no side (lie down, squat) while its training
+        performers all led with one. The reflection comes from robot's axes (default: the
+        package's OP3; mocap.sides); both branches end where the model ends. A view (not
+        saved): its records list the labels under BRANCHED, and labels already there are not
+        branched again. LibraryError (naming `field`) for an unknown label, a factorial
+        model, or joints that cannot be mirrored (a joint without its partner).
+        """
+        wanted = sorted({str(v) for v in labels})
+        unknown = [v for v in wanted if v not in self.labels]
+        if unknown:
+            raise LibraryError(self.path or '<library>', field,
+                               f'no models labelled {unknown} (labels: {self.labels})')
+        done = set(self.records.get(BRANCHED) or ())
+        todo = [v for v in wanted if v not in done]
+        if not todo:
+            return self
+        try:
+            source, sign = mirror_plan(self.joint_names, robot or load_robot())
+        except SideError as exc:
+            raise LibraryError(self.path or '<library>', field, str(exc)) from None
+        J = len(source)
+        blocks = self.features.n_features(J) // J      # positions, then velocities if any
+        source = np.concatenate([source + b * J for b in range(blocks)])
+        sign = np.tile(sign, blocks)
+        models = []
+        for m in self.models:
+            if m.label in todo:
+                try:
+                    model = either_side(m.model, source, sign)
+                except TypeError as exc:
+                    raise LibraryError(m.file or self.path or '<library>', field,
+                                       f'{m.label!r}: {exc}') from None
+                ends = stored_or_final_end_weights(m.model, m.provenance)
+                m = replace(m, model=model, provenance={
+                    **m.provenance,
+                    'end_states': either_side_end_states(ends, int(m.model.n_states))})
+            models.append(m)
+        return Library(models, path=self.path, attribution=self.attribution,
+                       records={**self.records, BRANCHED: sorted(done | set(todo))})
 
     def recorded_variance_scale(self):
         """Return the recognition record's VARIANCE_SCALE (1 when absent); LibraryError if bad."""

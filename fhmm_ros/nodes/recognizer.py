@@ -28,7 +28,7 @@ from fhmm_ros.core.engine import (BOUNDARIES, calibration, MODES, RECORD, Reject
 from fhmm_ros.core.imu_tilt import IMU_REASONS, ImuTilt, NO_IMU
 from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.library import load_library
-from fhmm_ros.library.models import SCALED
+from fhmm_ros.library.models import BRANCHED, SCALED
 from fhmm_ros.nodes import common
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
@@ -44,6 +44,7 @@ LIVE_MODES = ('window', 'continuous')   # modes publishing at publish_rate_hz
 TILT_MODES = ('auto', 'on', 'off', 'imu')   # body_tilt: where a tilt library's tilt comes from
 FROM_LIBRARY = -1e9     # threshold default: the library's calibrated one (or never unknown)
 DEFAULT_WINDOW_S = 2.0  # window_s when neither the parameter nor the library gives one
+AS_CALIBRATED = 'library'   # either_side default: the classes the library's record lists
 
 
 class Recognizer(Node):
@@ -116,12 +117,23 @@ class Recognizer(Node):
         p.declare('imu_mount_rpy', [0.0, 0.0, 0.0], 'body_tilt:=imu: roll, pitch, yaw (rad) '
                   'of the IMU frame in the base frame (URDF order; REP 103 base axes: x '
                   'forward, y left, z up)', read_only=True)
+        p.declare('either_side', [AS_CALIBRATED], 'Classes recognised led with either side '
+                  '(each model mixed half and half with its mirror image in the sagittal '
+                  'plane: twice its states), for motions whose task names no side: '
+                  f'["{AS_CALIBRATED}"] = those the library\'s calibration lists (none in the '
+                  'shipped library); ["none"] = none; else model labels, e.g. '
+                  '["lieDownFloor", "squat1Reps"] (thresholds stay as calibrated)',
+                  read_only=True)
         common.declare_qos(p, 'qos', 'joint_states subscription', 'best_effort', 100)
         common.declare_qos(p, 'imu_qos', 'imu subscription (body_tilt:=imu)', 'best_effort',
                            100)
         self.params = p
         # the channels recognition scores: without the record's unscored joints, if any
-        self.full_library = load_library(p.get('models_dir') or None).recognition_view()
+        library = load_library(p.get('models_dir') or None)
+        sided = list(p.get('either_side'))
+        if sided != [AS_CALIBRATED]:
+            library = library.recognising_either_side([] if sided == ['none'] else sided)
+        self.full_library = library.recognition_view()
         tilt = p.get('body_tilt') if self.full_library.observes_tilt else 'on'
         self._tilt_pending = tilt == 'auto'       # decided by the first accepted message
         self.library = (self.full_library if tilt in ('on', 'imu')
@@ -178,7 +190,9 @@ class Recognizer(Node):
             f'{self.library.features.describe()}, frames scored by '
             f'{self.library.emission.describe()}'
             + (f' at {widths:g} x the fitted variances' if widths != 1.0 else '')
-            + (f'; not scoring {", ".join(unscored)}' if unscored else '') + '); mode '
+            + (f'; not scoring {", ".join(unscored)}' if unscored else '')
+            + (f'; either side: {", ".join(self.full_library.records[BRANCHED])}'
+               if self.full_library.records.get(BRANCHED) else '') + '); mode '
             f'{p.get("mode")}, window {self.window_s:g} s'
             + (f' x {list(self.engine.window_scales)}' if len(self.engine.window_scales) > 1
                else '')

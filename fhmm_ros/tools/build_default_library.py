@@ -110,7 +110,8 @@ def calibrate(out, data, s, cache, jobs):
                              recentre=_recentre(s), init=s.get('init') or 'random',
                              floor_relative=s.get('min_covar_relative'),
                              speeds=s.get('speeds'), tilt=s.get('body_tilt'),
-                             unscored=rec.get('unscored'))
+                             unscored=rec.get('unscored'),
+                             either_side=rec.get('either_side'))
     window = tuple(rec['window_s'] * x for x in rec.get('window_scales', [1.0]))
     with tempfile.TemporaryDirectory() as scratch:
         lopo.write_calibration(out, takes, settings, rec['normaliser'], window,

@@ -58,9 +58,17 @@ def main(argv=None):
     p = argparse.ArgumentParser(prog='classify', description=__doc__.strip().splitlines()[0])
     p.add_argument('files', nargs='+', metavar='FILE', help='.amc takes or rosbag2 bags')
     p.add_argument('--models', help='library folder (default: the library shipped inside)')
+    p.add_argument('--either-side', nargs='+', metavar='LABEL',
+                   help='score these classes led with either side (each model mixed with its '
+                   "mirror image; 'none': none), instead of the ones the library's "
+                   'calibration lists (none in the shipped library)')
     args = p.parse_args(argv)
     try:
-        lib = load_library(args.models).recognition_view()
+        lib = load_library(args.models)
+        if args.either_side is not None:
+            lib = lib.recognising_either_side([] if args.either_side == ['none']
+                                              else args.either_side)
+        lib = lib.recognition_view()
     except ValueError as exc:
         print(f'classify: error: {exc}', file=sys.stderr)
         return 1

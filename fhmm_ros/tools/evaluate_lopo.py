@@ -44,7 +44,9 @@ def parser():
                    help='candidate settings, e.g. fhmm:2x15@0.03 hmm:15@0.1 hmm:20@0.03+v4 '
                    '(+vSPAN[xWEIGHT]: also observe joint velocities over SPAN frames; +tDOF: '
                    'score frames by a Student-t of DOF degrees; +dRATE: at least RATE states '
-                   "per second of a class's median take, e.g. hmm:20@0.03+v4x0.2+t5+d7)")
+                   "per second of a class's median take, e.g. hmm:20@0.03+v4x0.2+t5+d7; "
+                   'the full list of options: fhmm_ros.experiments.lopo.parse_settings, e.g. '
+                   '+eLABEL,LABEL: score those classes led with either side)')
     p.add_argument('--iterations', type=int, default=100, help='EM iterations (default 100)')
     p.add_argument('--seed', type=int, default=0, help='training and stream-order seed')
     p.add_argument('--normalisers', nargs='+', default=['none'], choices=lopo.NORMALISERS,
