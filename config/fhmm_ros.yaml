@@ -17,6 +17,9 @@
                               # | imu (from sensor_msgs/Imu on imu, matched by stamp)
     imu_max_age_s: 0.1        # body_tilt imu: an Imu sample this near a joint_states stamp
     imu_mount_rpy: [0.0, 0.0, 0.0]   # body_tilt imu: the IMU frame in the base frame (rad)
+    either_side: [library]    # classes scored led with either side (model + mirror image):
+                              # [library] = as the library's calibration says (none shipped)
+                              # | [none] | labels, e.g. [lieDownFloor, squat1Reps]
     n_filters: 4              # staggered filters: window spans 0.75 .. 1 x window_s
     publish_rate_hz: 10.0     # results per second of stream time (window, continuous); 0 = all
     threshold: -1.0e+9        # -1e9 = the library's calibrated threshold per mode -> "unknown"
