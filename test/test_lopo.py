@@ -486,10 +486,14 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     assert 'Segment mode ranked by its own inner figure' in text
     chosen = tiny[[s.name in report['choice'] for s in tiny].index(True)]
     lib = lopo.train_models(takes, chosen, tmp_path / 'all')
-    record = lopo.write_calibration(lib.path, takes, chosen, window_s=1.0, cache=cache,
+    sided = replace(chosen, either_side=('squat1Reps',))     # calibrated on the two sides
+    record = lopo.write_calibration(lib.path, takes, sided, window_s=1.0, cache=cache,
                                     label_map=True)
     back = load_library(lib.path)
     assert back.records[RECORD]['threshold'] == record['threshold']
+    assert record['either_side'] == ['squat1Reps']           # recognition scores with it
+    assert back.recognition_view()['squat1Reps'].states == 2 * back['squat1Reps'].states
+    assert back.recognition_view()['hopBothLegs1hops'].states == back['hopBothLegs1hops'].states
     assert record['variance_scale'] in lopo.VARIANCE_GRID     # recognition scores with it
     assert back.recognition_view().records.get(SCALED, 1.0) == record['variance_scale']
     assert [m.label for m in back] == [m.label for m in lib]      # models untouched
