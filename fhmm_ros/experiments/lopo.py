@@ -181,34 +181,16 @@ class Settings:
         out = asdict(self)
         if not self.velocity_span:
             del out['velocity_span'], out['velocity_weight']
-        if self.emission_dof is None:
-            del out['emission_dof']
-        if self.states_per_s is None:
-            del out['states_per_s']
         if not self.recentre:
             del out['recentre']
         if self.init == 'random':
             del out['init']
-        if self.floor_relative is None:
-            del out['floor_relative']
-        if self.speeds is None:
-            del out['speeds']
-        else:
-            out['speeds'] = list(self.speeds)
-        if self.tilt is None:
-            del out['tilt']
-        if self.unscored is None:
-            del out['unscored']
-        else:
-            out['unscored'] = list(self.unscored)
-        if self.mirror is None:
-            del out['mirror']
-        else:
-            out['mirror'] = list(self.mirror)
-        if self.either_side is None:
-            del out['either_side']
-        else:
-            out['either_side'] = list(self.either_side)
+        for key in ('emission_dof', 'states_per_s', 'floor_relative', 'speeds', 'tilt',
+                    'unscored', 'mirror', 'either_side'):     # optional: absent when unset
+            if out[key] is None:
+                del out[key]
+            elif isinstance(out[key], tuple):
+                out[key] = list(out[key])
         return out
 
     def training_record(self):

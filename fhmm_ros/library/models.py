@@ -27,6 +27,7 @@ VARIANCE_SCALE = 'variance_scale'   # in it: the factor recognition scales varia
 SCALED = 'variances_scaled_by'      # records of a view whose variances are scaled (not saved)
 EITHER_SIDE = 'either_side'    # in it: labels recognised led with either side (with_either_side)
 BRANCHED = 'either_side_of'    # records of a view whose models of these labels have two sides
+NO_CLASS = 'none'              # recognising_either_side(['none']): no class either side
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,14 +209,8 @@ class Library:
         library itself.
         """
         record = self.records.get(RECOGNITION) or {}
-        listed = record.get(UNSCORED) or ()
-        if not isinstance(listed, (list, tuple)) or not all(isinstance(n, str) for n in listed):
-            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{UNSCORED}',
-                               f'expected a list of joint names, got {listed!r}')
-        sided = record.get(EITHER_SIDE) or ()
-        if not isinstance(sided, (list, tuple)) or not all(isinstance(n, str) for n in sided):
-            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{EITHER_SIDE}',
-                               f'expected a list of model labels, got {sided!r}')
+        listed = self._listed(record, UNSCORED, 'joint names')
+        sided = self._listed(record, EITHER_SIDE, 'model labels')
         base = self.with_either_side(sided, field=f'{RECOGNITION}.{EITHER_SIDE}')
         gone = set(self.records.get('marginal_of') or ())     # already left out: a view
         view = base.without_joints([n for n in listed if n not in gone],
@@ -228,14 +223,23 @@ class Library:
             return view
         return view.with_variance_scale(view.recorded_variance_scale())
 
+    def _listed(self, record, key, what):
+        """Return the recognition record's list under key (() if absent); LibraryError if bad."""
+        listed = record.get(key) or ()
+        if not isinstance(listed, (list, tuple)) or not all(isinstance(n, str) for n in listed):
+            raise LibraryError(self.path or '<library>', f'{RECOGNITION}.{key}',
+                               f'expected a list of {what}, got {listed!r}')
+        return listed
+
     def recognising_either_side(self, labels):
         """
         Return the library whose recognition record lists `labels` under EITHER_SIDE.
 
-        The record's own list, if any, is replaced (an empty one: none); recognition_view
-        then applies it. Its thresholds stay as calibrated (on the models scored with the
-        record's list).
+        The record's own list, if any, is replaced (by none for [] or [NO_CLASS], the tools'
+        spelling); recognition_view then applies it. Its thresholds stay as calibrated (on
+        the models scored with the record's list).
         """
+        labels = [] if list(labels) == [NO_CLASS] else labels
         record = dict(self.records.get(RECOGNITION) or {})
         record[EITHER_SIDE] = sorted({str(v) for v in labels})
         return Library(self.models, path=self.path, attribution=self.attribution,

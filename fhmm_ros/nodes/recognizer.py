@@ -132,7 +132,7 @@ class Recognizer(Node):
         library = load_library(p.get('models_dir') or None)
         sided = list(p.get('either_side'))
         if sided != [AS_CALIBRATED]:
-            library = library.recognising_either_side([] if sided == ['none'] else sided)
+            library = library.recognising_either_side(sided)     # ['none']: none
         self.full_library = library.recognition_view()
         tilt = p.get('body_tilt') if self.full_library.observes_tilt else 'on'
         self._tilt_pending = tilt == 'auto'       # decided by the first accepted message

@@ -66,8 +66,7 @@ def main(argv=None):
     try:
         lib = load_library(args.models)
         if args.either_side is not None:
-            lib = lib.recognising_either_side([] if args.either_side == ['none']
-                                              else args.either_side)
+            lib = lib.recognising_either_side(args.either_side)   # ['none']: none
         lib = lib.recognition_view()
     except ValueError as exc:
         print(f'classify: error: {exc}', file=sys.stderr)
