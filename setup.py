@@ -51,6 +51,7 @@ setup(
             'retarget_check = fhmm_ros.tools.retarget_check:main',
             'evaluate_generation = fhmm_ros.tools.evaluate_generation:main',
             'evaluate_lopo = fhmm_ros.tools.evaluate_lopo:main',
+            'evaluate_library = fhmm_ros.tools.evaluate_library:main',
         ],
     },
 )
