@@ -111,6 +111,14 @@ def test_window_figures_are_the_node_engine_on_the_same_stream(view, subset):
         'results']     # a stream with errors, so the window lengths and widths matter
 
 
+def test_the_tool_loads_the_takes_as_the_protocol_does(view, subset):
+    ours, left = heldout.load(subset, view)
+    theirs = lopo.load_takes(subset, rate=view.rate_hz, tilt=view.observes_tilt)
+    assert left == {} and [t[:3] for t in ours] == [t[:3] for t in theirs]
+    for a, b in zip(ours, theirs):
+        np.testing.assert_array_equal(a[3], b[3])
+
+
 def test_take_figures_are_what_classify_prints_for_the_files(view, subset):
     takes = lopo.load_takes(subset, rate=view.rate_hz, tilt=view.observes_tilt)
     report = heldout.evaluate(view, takes)
@@ -149,3 +157,26 @@ def test_the_tool_writes_the_table_and_json_and_refuses_an_empty_selection(subse
     assert evaluate_library.main([str(tmp_path / 'nowhere')]) == 2
     assert evaluate_library.main([str(subset), '--models', str(tmp_path)]) == 2
     assert 'evaluate_library:' in capsys.readouterr().err
+
+
+def test_unreadable_takes_and_classes_outside_the_library_are_left_out_and_counted(
+        subset, tmp_path, capsys):
+    root = tmp_path / 'data'
+    root.mkdir()
+    for entry in subset.iterdir():
+        if entry.name != 'squat1Reps':
+            (root / entry.name).symlink_to(entry)
+    (root / 'squat1Reps').mkdir()       # its takes, and one that cannot be read
+    for take in (subset / 'squat1Reps').iterdir():
+        (root / 'squat1Reps' / take.name).symlink_to(take)
+    (root / 'squat1Reps' / f'HDM_{PERFORMER}_squat1Reps_999_120.amc').write_text('garbage\n')
+    (root / 'danceTango').mkdir()
+    (root / 'danceTango' / f'HDM_{PERFORMER}_danceTango_001_120.amc').write_text('1\n')
+    out = tmp_path / 'r.json'
+    assert evaluate_library.main([str(root), '--quiet', '--out', str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert report['left_out'] == {'outside the library': 1, 'unreadable': 1}
+    assert report['takes'] == 20
+    assert f'unreadable: HDM_{PERFORMER}_squat1Reps_999_120.amc' in capsys.readouterr().err
+    takes, left = heldout.load(root, load_library(), ['zz'])
+    assert takes == [] and len(left['other performers']) == 21

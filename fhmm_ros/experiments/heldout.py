@@ -16,6 +16,7 @@ import math
 from fhmm_ros.core.engine import calibration, RECORD
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library.models import SCALED
+import numpy as np
 
 MODES = ('segment', 'window', 'continuous')
 NO_RECORD_WINDOW_S = 2.0     # the recognizer's window when neither it nor the library gives one
@@ -45,6 +46,41 @@ def record_window(lib):
 def training_takes(lib):
     """Return the names of the takes any of the library's models was trained on."""
     return {str(name) for m in lib for name in (m.provenance.get('takes') or ())}
+
+
+def load(root, lib, performers=None):
+    """
+    Return (lopo take tuples, {reason: [take names] not loaded}) of a dataset folder for lib.
+
+    Only the takes scored are read and retargeted: those of classes lib has a model for, by
+    the performers asked for (None: all). The others are listed by reason ('outside the
+    library', 'other performers'), and so are takes that cannot be read ('unreadable', with
+    the reason). Loaded at lib's rate, with the body tilt if it observes it.
+    """
+    from fhmm_ros.mocap.dataset import class_folders, load_takes, takes as listed
+    from fhmm_ros.mocap.errors import MocapError
+    from fhmm_ros.training.data import take_name
+    left = {'outside the library': [], 'other performers': []}
+    paths = []
+    for folder in class_folders(root):
+        for take in listed(folder):
+            if folder.name not in lib.labels:
+                left['outside the library'].append(take.name)
+            elif performers is not None and lopo.performer_of(take.name) not in performers:
+                left['other performers'].append(take.name)
+            else:
+                paths.append(take)
+    out, skeletons, left['unreadable'] = [], {}, []
+    for path in paths:
+        try:
+            m, = load_takes([path], rate=lib.rate_hz, tilt=lib.observes_tilt,
+                            _skeletons=skeletons)
+        except MocapError as exc:
+            left['unreadable'].append(f'{path.name}: {exc}')
+            continue
+        out.append((m.label, take_name(m), lopo.performer_of(take_name(m)),
+                    np.asarray(m.positions), m))
+    return out, {k: v for k, v in left.items() if v}
 
 
 def split_takes(lib, takes, performers=None, exclude_seen=False):

@@ -21,7 +21,7 @@ import json
 import pathlib
 import sys
 
-from fhmm_ros.experiments import heldout, lopo
+from fhmm_ros.experiments import heldout
 from fhmm_ros.library import LibraryError, load_library
 
 
@@ -65,15 +65,19 @@ def main(argv=None):
         return 2
     say(f'loading {root} at {lib.rate_hz:g} Hz')
     try:
-        takes = lopo.load_takes(root, rate=lib.rate_hz, tilt=lib.observes_tilt)
-    except ValueError as exc:
+        takes, left = heldout.load(root, lib, args.performers)
+    except ValueError as exc:       # no class folders; a take named without its performer
         print(f'evaluate_library: {exc}', file=sys.stderr)
         return 2
-    kept, left = heldout.split_takes(lib, takes, args.performers, args.exclude_seen)
+    kept, seen = heldout.split_takes(lib, takes, exclude_seen=args.exclude_seen)
+    left.update(seen)
     for reason, names in left.items():
         say(f'left out ({reason}): {len(names)} takes')
+    for line in left.get('unreadable', ()):
+        print(f'evaluate_library: unreadable: {line}', file=sys.stderr)
     if not kept:
-        print(f'evaluate_library: no takes left to score in {root} (of {len(takes)} found)',
+        found = len(takes) + sum(len(v) for k, v in left.items() if k != 'seen')
+        print(f'evaluate_library: no takes left to score in {root} (of {found} found)',
               file=sys.stderr)
         return 2
     report = heldout.evaluate(lib, kept, seed=args.seed, leave_out=args.leave_class_out,
