@@ -203,3 +203,37 @@ def test_human_directions_agree_with_the_independent_human_fk(hdm05_root):
     theirs, _ = human_segments(HumanPose(amc))
     for name in mine:
         np.testing.assert_allclose(mine[name], theirs[name], atol=1e-9, err_msg=name)
+
+
+def _resized_skeleton(text, factor_of):
+    """Return ASF text with every bone's length times factor_of(bone name)."""
+    out, bone = [], None
+    for line in text.splitlines():
+        words = line.split()
+        if words[:1] == ['name']:
+            bone = words[1]
+        elif words[:1] == ['length'] and bone is not None:
+            line = f'     length {float(words[1]) * factor_of(bone):.6f}'
+        out.append(line)
+    return '\n'.join(out) + '\n'
+
+
+LEG_BONES = ('hipjoint', 'femur', 'tibia', 'foot', 'toes')
+
+
+@pytest.mark.parametrize('factor_of', [
+    lambda bone: 1.25,                                        # a taller performer
+    lambda bone: 0.8,                                         # a shorter one
+    lambda bone: 1.2 if bone.endswith(LEG_BONES) else 0.9,    # longer legs, shorter arms
+], ids=['taller', 'shorter', 'long-legged'])
+def test_the_angles_do_not_depend_on_the_performers_size(hdm05_root, tmp_path, factor_of):
+    take = sorted((hdm05_root / 'squat1Reps').glob('HDM_bk_*.amc'))[0]
+    original = hdm05_root / 'asf' / 'HDM_bk.asf'
+    resized = tmp_path / 'HDM_bk.asf'
+    resized.write_text(_resized_skeleton(original.read_text(), factor_of))
+    other = read_asf(resized)
+    base = read_asf(original)
+    assert any(abs(other.bones[b].length - base.bones[b].length) > 0.1 for b in base.bones)
+    want = load_motion(take, skeleton=base, cache=False, tilt=True)
+    got = load_motion(take, skeleton=other, cache=False, tilt=True)
+    np.testing.assert_allclose(got.positions, want.positions, atol=1e-9)
