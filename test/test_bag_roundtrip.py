@@ -47,6 +47,15 @@ def test_motions_come_back_exactly_with_their_labels(tmp_path, storage):
         np.testing.assert_array_equal(loaded.positions, original.positions)
 
 
+def test_a_motion_whose_positions_are_column_major_is_written_as_well(tmp_path):
+    m = MOTIONS[0]
+    column_major = Motion(m.joint_names, np.asfortranarray(m.positions), m.rate, m.label,
+                          m.source)
+    write_bag([column_major], tmp_path / 'bag')
+    back, = load_bag(tmp_path / 'bag')
+    np.testing.assert_allclose(back.positions, m.positions, atol=1e-12)
+
+
 def test_label_topic_and_metadata_tell_the_take_of_every_frame(tmp_path):
     records = write_bag(MOTIONS, tmp_path / 'bag')
     assert read_takes(tmp_path / 'bag') == records

@@ -59,8 +59,8 @@ def joint_state_bytes(ns, names, positions, velocities):
     ts = typestore()
     header = ts.types['std_msgs/msg/Header'](stamp=_stamp(ns), frame_id='')
     msg = ts.types[JOINT_TYPE](header=header, name=list(names),
-                               position=np.asarray(positions, dtype=np.float64),
-                               velocity=np.asarray(velocities, dtype=np.float64),
+                               position=np.ascontiguousarray(positions, dtype=np.float64),
+                               velocity=np.ascontiguousarray(velocities, dtype=np.float64),
                                effort=np.zeros(0, dtype=np.float64))
     return bytes(ts.serialize_cdr(msg, JOINT_TYPE))
 
