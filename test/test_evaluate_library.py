@@ -6,9 +6,11 @@ import math
 from fhmm_ros.core.engine import calibration, StreamRecognizer
 from fhmm_ros.experiments import heldout, lopo
 from fhmm_ros.library import Library, load_library
+from fhmm_ros.mocap.bag import write_bag
 from fhmm_ros.mocap.robot import load_robot
 from fhmm_ros.mocap.sides import mirror_plan
 from fhmm_ros.tools import classify, evaluate_library
+from fhmm_ros.training.data import joints_only
 import numpy as np
 import pytest
 
@@ -180,3 +182,31 @@ def test_unreadable_takes_and_classes_outside_the_library_are_left_out_and_count
     assert f'unreadable: HDM_{PERFORMER}_squat1Reps_999_120.amc' in capsys.readouterr().err
     takes, left = heldout.load(root, load_library(), ['zz'])
     assert takes == [] and len(left['other performers']) == 21
+
+
+def test_a_bag_of_the_takes_gives_the_figures_of_the_takes(view, subset, tmp_path):
+    takes = lopo.load_takes(subset, rate=view.rate_hz, tilt=view.observes_tilt)
+    write_bag([t[4] for t in takes], tmp_path / 'alice')
+    from_bag, left, lib = heldout.load_bags([tmp_path / 'alice'], view)
+    assert left == {} and lib is view and [t[0] for t in from_bag] == [t[0] for t in takes]
+    ours = heldout.evaluate(lib, from_bag, seed=2)['performers']['alice']
+    theirs = heldout.evaluate(view, takes, seed=2)['performers'][PERFORMER]
+    for key in ('take_right', 'window', 'segment_switching', 'continuous'):
+        assert ours[key] == theirs[key], key
+
+
+def test_a_bag_without_the_tilt_is_scored_by_the_joints_alone(view, subset, tmp_path, capsys):
+    takes = lopo.load_takes(subset, rate=view.rate_hz, tilt=view.observes_tilt)[:6]
+    write_bag([joints_only(t[4]) for t in takes], tmp_path / 'bob')
+    (tmp_path / 'broken').mkdir()
+    from_bag, left, lib = heldout.load_bags([tmp_path / 'bob', tmp_path / 'broken'], view)
+    assert not lib.observes_tilt and list(left) == ['unreadable'] and len(from_bag) == 6
+    window = heldout.evaluate(lib, from_bag)['performers']['bob']['window']
+    alone = heldout.evaluate(view.without_tilt(), takes)['performers'][PERFORMER]['window']
+    assert window == alone
+    out = tmp_path / 'r.json'
+    assert evaluate_library.main(['--bag', str(tmp_path / 'bob'), '--quiet',
+                                  '--out', str(out)]) == 0
+    assert 'the joints alone' in capsys.readouterr().out
+    assert json.loads(out.read_text())['body_tilt'] is False
+    assert evaluate_library.main(['--quiet']) == 2

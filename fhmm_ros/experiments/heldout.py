@@ -12,8 +12,10 @@ engine's defaults). Takes a model was trained on (its provenance lists them) are
 figures on them are not figures on people the library never saw.
 """
 import math
+import pathlib
 
 from fhmm_ros.core.engine import calibration, RECORD
+from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library.models import SCALED
 import numpy as np
@@ -83,6 +85,42 @@ def load(root, lib, performers=None):
     return out, {k: v for k, v in left.items() if v}
 
 
+def load_bags(bags, lib):
+    """
+    Return (lopo take tuples, {reason: [names] not scored}, lib to score them) of bags.
+
+    Each rosbag2 recording of JointStates is one performer (named by the bag's folder) and
+    its label segments (mocap.bag: /ground_truth/label) are its takes, named as training
+    records a bag. A segment without a label ('unlabelled') or of a class lib has no model
+    for, and a bag that cannot be read ('unreadable', with the reason), are not scored. When
+    lib observes the body tilt and any scored take lacks it, every take is scored by the
+    joints alone (lib.without_tilt(), as the node's body_tilt auto does for such a stream).
+    """
+    from fhmm_ros.mocap.bag import IF_PRESENT, load_bag
+    from fhmm_ros.mocap.errors import MocapError
+    from fhmm_ros.training.data import take_name
+    left = {'outside the library': [], 'unlabelled': [], 'unreadable': []}
+    out = []
+    for bag in bags:
+        who = pathlib.Path(bag).resolve().name
+        try:
+            motions = load_bag(bag, rate=lib.rate_hz,
+                               tilt=IF_PRESENT if lib.observes_tilt else False)
+        except MocapError as exc:
+            left['unreadable'].append(f'{bag}: {exc}')
+            continue
+        for k, m in enumerate(motions):
+            if m.label is None:
+                left['unlabelled'].append(f'{who} segment {k}')
+            elif m.label not in lib.labels:
+                left['outside the library'].append(f'{who} segment {k} ({m.label})')
+            else:
+                out.append((m.label, take_name(m), who, np.asarray(m.positions), m))
+    if lib.observes_tilt and not all(set(TILT_CHANNELS) <= set(t[4].joint_names) for t in out):
+        lib = lib.without_tilt()
+    return out, {k: v for k, v in left.items() if v}, lib
+
+
 def split_takes(lib, takes, performers=None, exclude_seen=False):
     """
     Return (takes to score, {reason: [take names] left out}) of lopo take tuples.
@@ -128,7 +166,8 @@ def evaluate(lib, takes, seed=0, leave_out=False, progress=None):
             'takes': len(takes), 'seen': sum(t[1] in seen for t in takes),
             'seen_by_performer': {who: sum(t[1] in seen for t in lopo.select(takes, [who]))
                                   for who in results},
-            'calibrated': bool(lib.records.get(RECORD)), 'performers': results,
+            'calibrated': bool(lib.records.get(RECORD)), 'body_tilt': lib.observes_tilt,
+            'performers': results,
             'summary': lopo.summary(list(results.values()))}
 
 
@@ -158,7 +197,8 @@ def markdown(report):
         pooled[key] = {right: sum(r[key][right] for r in folds),
                        count: sum(r[key][count] for r in folds)}
     lines = [f'Library {report["library"]} (window {report["window"]} s'
-             + ('' if report['calibrated'] else ', no calibration record') + f'), '
+             + ('' if report['calibrated'] else ', no calibration record')
+             + ('' if report.get('body_tilt', True) else ', the joints alone') + f'), '
              f'{report["takes"]} takes, stream order seed {report["seed"]}.', '']
     if report['seen']:
         lines += [f'**{report["seen"]} of the {report["takes"]} takes are in the library\'s '

@@ -4,17 +4,20 @@ Score a model library on the takes of a dataset: whole takes, then each performe
     evaluate_library DATA                          # the default library
     evaluate_library DATA --models my_library --performers mm tr --exclude-seen \
         --out heldout.json --markdown heldout.md
+    evaluate_library --bag alice_bag bob_bag       # labelled JointState recordings
 
 DATA holds one folder of .amc takes per class (HDM05's layout, skeletons in DATA/asf); each
-take's performer comes from its name (HDM_<who>_...). The figures are those of a
+take's performer comes from its name (HDM_<who>_...). A --bag is one performer (named by its
+folder) whose label segments (/ground_truth/label, as mocap2bag writes) are the takes; a bag
+without the body tilt is scored by the joints alone. The figures are those of a
 leave-one-performer-out fold (docs/results.md) for this one library, scored as the recognizer
 node scores it with its calibration record: whole takes right, per class, and each
 performer's takes streamed back to back (seeded shuffled order) through the node's engine,
 window results counted from 1 s into each take, segments with switching boundaries, continuous
-mode. Takes of classes the library has no model for are left out and counted. The report says
-how many takes the library was trained on (their figures are not on people it never saw);
---exclude-seen leaves them out. Exit status 2 when nothing is left to score or the library
-cannot be loaded.
+mode. Takes of classes the library has no model for are left out and counted, and so are
+unreadable inputs (named on stderr). The report says how many takes the library was trained
+on (their figures are not on people it never saw); --exclude-seen leaves them out. Exit
+status 2 when nothing is left to score or the library cannot be loaded.
 """
 import argparse
 import json
@@ -31,7 +34,9 @@ def parser():
     p = argparse.ArgumentParser(prog='evaluate_library', description=lines[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
                                 epilog='\n'.join(lines[1:]))
-    p.add_argument('data', help='dataset folder (class folders of .amc takes)')
+    p.add_argument('data', nargs='?', help='dataset folder (class folders of .amc takes)')
+    p.add_argument('--bag', nargs='+', default=[], metavar='BAG',
+                   help='rosbag2 recordings, one performer each, takes by their labels')
     p.add_argument('--models', help='library folder (default: the library shipped inside)')
     p.add_argument('--performers', nargs='+', metavar='WHO',
                    help='score only these performers (default: every one in DATA)')
@@ -59,16 +64,31 @@ def main(argv=None):
     except (LibraryError, OSError) as exc:
         print(f'evaluate_library: {exc}', file=sys.stderr)
         return 2
-    root = pathlib.Path(args.data)
-    if not root.is_dir():
-        print(f'evaluate_library: {root} is not a folder', file=sys.stderr)
+    if args.data is None and not args.bag:
+        print('evaluate_library: give a dataset folder, --bag recordings, or both',
+              file=sys.stderr)
         return 2
-    say(f'loading {root} at {lib.rate_hz:g} Hz')
-    try:
-        takes, left = heldout.load(root, lib, args.performers)
-    except ValueError as exc:       # no class folders; a take named without its performer
-        print(f'evaluate_library: {exc}', file=sys.stderr)
-        return 2
+    takes, left = [], {}
+    if args.data is not None:
+        root = pathlib.Path(args.data)
+        if not root.is_dir():
+            print(f'evaluate_library: {root} is not a folder', file=sys.stderr)
+            return 2
+        say(f'loading {root} at {lib.rate_hz:g} Hz')
+        try:
+            takes, left = heldout.load(root, lib, args.performers)
+        except ValueError as exc:   # no class folders; a take named without its performer
+            print(f'evaluate_library: {exc}', file=sys.stderr)
+            return 2
+    if args.bag:
+        from_bags, bag_left, lib = heldout.load_bags(args.bag, lib)
+        for t in from_bags:
+            if args.performers is None or t[2] in args.performers:
+                takes.append(t)
+            else:
+                bag_left.setdefault('other performers', []).append(f'{t[2]}: {t[1]}')
+        for reason, names in bag_left.items():
+            left.setdefault(reason, []).extend(names)
     kept, seen = heldout.split_takes(lib, takes, exclude_seen=args.exclude_seen)
     left.update(seen)
     for reason, names in left.items():
@@ -77,8 +97,7 @@ def main(argv=None):
         print(f'evaluate_library: unreadable: {line}', file=sys.stderr)
     if not kept:
         found = len(takes) + sum(len(v) for k, v in left.items() if k != 'seen')
-        print(f'evaluate_library: no takes left to score in {root} (of {found} found)',
-              file=sys.stderr)
+        print(f'evaluate_library: no takes left to score (of {found} found)', file=sys.stderr)
         return 2
     report = heldout.evaluate(lib, kept, seed=args.seed, leave_out=args.leave_class_out,
                               progress=say)
