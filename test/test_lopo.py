@@ -548,6 +548,9 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     with pytest.raises(ValueError, match='variance floor'):   # one floor, not per feature
         lopo.write_calibration(lib.path, takes, replace(chosen, floor_relative=0.25),
                                window_s=1.0, cache=cache)
+    with pytest.raises(ValueError, match='scores frames by Gaussian'):   # not a Student-t
+        lopo.write_calibration(lib.path, takes, replace(chosen, emission_dof=10.0),
+                               window_s=1.0, cache=cache)
     relative = replace(chosen, floor_relative=0.25)
     per_feature = lopo.train_models(takes, relative, tmp_path / 'relative')
     lopo.check_trained_as(per_feature, relative)

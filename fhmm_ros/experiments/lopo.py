@@ -1319,6 +1319,10 @@ def check_trained_as(lib, settings):
             raise ValueError(f'{lib.path}: model {m.label!r} observes '
                              f'{m.features.describe()} (body tilt: {lib.observes_tilt}), '
                              f'unlike the calibrated {settings.name}')
+        if m.emission != settings.emission:     # the calibration scored frames that way
+            raise ValueError(f'{lib.path}: model {m.label!r} scores frames by '
+                             f'{m.emission.describe()}, unlike the calibrated {settings.name} '
+                             f'({settings.emission.describe()}; train --emission-dof)')
 
 
 def write_calibration(folder, takes, settings, normaliser='none', window_s=2.0,
