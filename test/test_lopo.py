@@ -12,7 +12,7 @@ from fhmm_ros.core import GaussianHMM
 from fhmm_ros.core.engine import CONTINUOUS_DEFAULTS, RECORD, StreamRecognizer
 from fhmm_ros.core.features import FeatureMap
 from fhmm_ros.core.scoring import Emission
-from fhmm_ros.experiments import lopo
+from fhmm_ros.experiments import heldout, lopo
 from fhmm_ros.library import add_models, Library, load_library, MotionModel, save_library
 from fhmm_ros.library.models import SCALED
 import numpy as np
@@ -561,6 +561,17 @@ def test_the_whole_protocol_and_the_calibration_it_writes_on_three_classes(
     others = lopo.train_models([t for t in takes if t[0] != keep[0]], chosen, tmp_path / 'x')
     with pytest.raises(ValueError, match='labels'):
         lopo.write_calibration(others.path, takes, chosen, window_s=1.0, cache=cache)
+    # end to end: dg's fold library, calibrated on its training performers alone and scored
+    # on dg as the recognizer scores a library (evaluate_library), gives that fold's figures
+    fold_dg = report['folds']['dg']
+    pick = tiny[[s.name in fold_dg['nested_choice'] for s in tiny].index(True)]
+    train = [t for t in takes if t[2] != 'dg']
+    own = lopo.train_models(train, pick, tmp_path / 'fold_dg')
+    lopo.write_calibration(own.path, train, pick, window_s=1.0, cache=cache)
+    scored = heldout.evaluate(load_library(own.path).recognition_view(),
+                              [t for t in takes if t[2] == 'dg'])['performers']['dg']
+    for key in ('take_right', 'window', 'segment_switching', 'continuous'):
+        assert scored[key] == fold_dg['results'][fold_dg['nested_choice']][key], key
 
 
 def test_segment_modes_own_pick_ranks_by_the_inner_switching_figure(monkeypatch):
