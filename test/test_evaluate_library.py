@@ -205,8 +205,13 @@ def test_a_bag_without_the_tilt_is_scored_by_the_joints_alone(view, subset, tmp_
     alone = heldout.evaluate(view.without_tilt(), takes)['performers'][PERFORMER]['window']
     assert window == alone
     out = tmp_path / 'r.json'
-    assert evaluate_library.main(['--bag', str(tmp_path / 'bob'), '--quiet',
-                                  '--out', str(out)]) == 0
+    assert evaluate_library.main([str(tmp_path / 'bob'), '--quiet', '--out', str(out)]) == 0
     assert 'the joints alone' in capsys.readouterr().out
     assert json.loads(out.read_text())['body_tilt'] is False
-    assert evaluate_library.main(['--quiet']) == 2
+    assert evaluate_library.main([str(subset), str(tmp_path / 'bob'), '--quiet',
+                                  '--out', str(out)]) == 0      # a dataset and a bag
+    report = json.loads(out.read_text())
+    assert sorted(report['performers']) == sorted(['bob', PERFORMER]) and report['takes'] == 26
+    with pytest.raises(SystemExit) as stop:
+        evaluate_library.main(['--quiet'])                      # no input
+    assert stop.value.code == 2

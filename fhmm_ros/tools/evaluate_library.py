@@ -4,12 +4,13 @@ Score a model library on the takes of a dataset: whole takes, then each performe
     evaluate_library DATA                          # the default library
     evaluate_library DATA --models my_library --performers mm tr --exclude-seen \
         --out heldout.json --markdown heldout.md
-    evaluate_library --bag alice_bag bob_bag       # labelled JointState recordings
+    evaluate_library alice_bag bob_bag             # labelled JointState recordings
 
-DATA holds one folder of .amc takes per class (HDM05's layout, skeletons in DATA/asf); each
-take's performer comes from its name (HDM_<who>_...). A --bag is one performer (named by its
-folder) whose label segments (/ground_truth/label, as mocap2bag writes) are the takes; a bag
-without the body tilt is scored by the joints alone. The figures are those of a
+Each input is a dataset folder or a rosbag2 recording. A dataset folder holds one folder of
+.amc takes per class (HDM05's layout, skeletons in DATA/asf); each take's performer comes from
+its name (HDM_<who>_...). A bag is one performer (named by its folder) whose label segments
+(/ground_truth/label, as mocap2bag writes) are the takes; a bag without the body tilt is
+scored by the joints alone. The figures are those of a
 leave-one-performer-out fold (docs/results.md) for this one library, scored as the recognizer
 node scores it with its calibration record: whole takes right, per class, and each
 performer's takes streamed back to back (seeded shuffled order) through the node's engine,
@@ -34,9 +35,9 @@ def parser():
     p = argparse.ArgumentParser(prog='evaluate_library', description=lines[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
                                 epilog='\n'.join(lines[1:]))
-    p.add_argument('data', nargs='?', help='dataset folder (class folders of .amc takes)')
-    p.add_argument('--bag', nargs='+', default=[], metavar='BAG',
-                   help='rosbag2 recordings, one performer each, takes by their labels')
+    p.add_argument('inputs', nargs='+', metavar='DATA_OR_BAG',
+                   help='dataset folders (class folders of .amc takes) and rosbag2 recordings '
+                   '(one performer each, takes by their labels)')
     p.add_argument('--models', help='library folder (default: the library shipped inside)')
     p.add_argument('--performers', nargs='+', metavar='WHO',
                    help='score only these performers (default: every one in DATA)')
@@ -52,6 +53,11 @@ def parser():
     return p
 
 
+def is_bag(path):
+    """Tell whether a path is a rosbag2 recording (its folder, or its storage file)."""
+    return (path / 'metadata.yaml').is_file() or path.suffix in ('.db3', '.mcap')
+
+
 def main(argv=None):
     """Run the tool; return its exit status."""
     args = parser().parse_args(argv)
@@ -64,24 +70,26 @@ def main(argv=None):
     except (LibraryError, OSError) as exc:
         print(f'evaluate_library: {exc}', file=sys.stderr)
         return 2
-    if args.data is None and not args.bag:
-        print('evaluate_library: give a dataset folder, --bag recordings, or both',
-              file=sys.stderr)
-        return 2
-    takes, left = [], {}
-    if args.data is not None:
-        root = pathlib.Path(args.data)
-        if not root.is_dir():
-            print(f'evaluate_library: {root} is not a folder', file=sys.stderr)
+    takes, left, bags = [], {}, []
+    for given in map(pathlib.Path, args.inputs):
+        if is_bag(given):
+            bags.append(given)
+            continue
+        if not given.is_dir():
+            print(f'evaluate_library: {given} is neither a dataset folder nor a bag',
+                  file=sys.stderr)
             return 2
-        say(f'loading {root} at {lib.rate_hz:g} Hz')
+        say(f'loading {given} at {lib.rate_hz:g} Hz')
         try:
-            takes, left = heldout.load(root, lib, args.performers)
+            loaded, not_loaded = heldout.load(given, lib, args.performers)
         except ValueError as exc:   # no class folders; a take named without its performer
             print(f'evaluate_library: {exc}', file=sys.stderr)
             return 2
-    if args.bag:
-        from_bags, bag_left, lib = heldout.load_bags(args.bag, lib)
+        takes += loaded
+        for reason, names in not_loaded.items():
+            left.setdefault(reason, []).extend(names)
+    if bags:
+        from_bags, bag_left, lib = heldout.load_bags(bags, lib)
         for t in from_bags:
             if args.performers is None or t[2] in args.performers:
                 takes.append(t)
