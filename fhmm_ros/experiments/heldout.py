@@ -14,13 +14,12 @@ figures on them are not figures on people the library never saw.
 import math
 import pathlib
 
-from fhmm_ros.core.engine import calibration, RECORD
+from fhmm_ros.core.engine import calibration, MODES, RECORD
 from fhmm_ros.core.tilt import TILT_CHANNELS
 from fhmm_ros.experiments import lopo
 from fhmm_ros.library.models import SCALED
 import numpy as np
 
-MODES = ('segment', 'window', 'continuous')
 NO_RECORD_WINDOW_S = 2.0     # the recognizer's window when neither it nor the library gives one
 
 
@@ -59,7 +58,8 @@ def load(root, lib, performers=None):
     library', 'other performers'), and so are takes that cannot be read ('unreadable', with
     the reason). Loaded at lib's rate, with the body tilt if it observes it.
     """
-    from fhmm_ros.mocap.dataset import class_folders, load_takes, takes as listed
+    from fhmm_ros.mocap.asf import read_asf
+    from fhmm_ros.mocap.dataset import class_folders, find_skeleton, load_motion, takes as listed
     from fhmm_ros.mocap.errors import MocapError
     from fhmm_ros.training.data import take_name
     left = {'outside the library': [], 'other performers': []}
@@ -75,8 +75,11 @@ def load(root, lib, performers=None):
     out, skeletons, left['unreadable'] = [], {}, []
     for path in paths:
         try:
-            m, = load_takes([path], rate=lib.rate_hz, tilt=lib.observes_tilt,
-                            _skeletons=skeletons)
+            asf = find_skeleton(path)
+            if asf not in skeletons:      # each performer's skeleton read once
+                skeletons[asf] = read_asf(asf)
+            m = load_motion(path, rate=lib.rate_hz, skeleton=skeletons[asf],
+                            tilt=lib.observes_tilt)
         except MocapError as exc:
             left['unreadable'].append(f'{path.name}: {exc}')
             continue

@@ -90,21 +90,18 @@ def main(argv=None):
             left.setdefault(reason, []).extend(names)
     if bags:
         from_bags, bag_left, lib = heldout.load_bags(bags, lib)
-        for t in from_bags:
-            if args.performers is None or t[2] in args.performers:
-                takes.append(t)
-            else:
-                bag_left.setdefault('other performers', []).append(f'{t[2]}: {t[1]}')
+        takes += from_bags
         for reason, names in bag_left.items():
             left.setdefault(reason, []).extend(names)
-    kept, seen = heldout.split_takes(lib, takes, exclude_seen=args.exclude_seen)
-    left.update(seen)
+    found = len(takes) + sum(len(v) for v in left.values())
+    kept, dropped = heldout.split_takes(lib, takes, args.performers, args.exclude_seen)
+    for reason, names in dropped.items():      # bags' other performers, and seen takes
+        left.setdefault(reason, []).extend(names)
     for reason, names in left.items():
         say(f'left out ({reason}): {len(names)} takes')
     for line in left.get('unreadable', ()):
         print(f'evaluate_library: unreadable: {line}', file=sys.stderr)
     if not kept:
-        found = len(takes) + sum(len(v) for k, v in left.items() if k != 'seen')
         print(f'evaluate_library: no takes left to score (of {found} found)', file=sys.stderr)
         return 2
     report = heldout.evaluate(lib, kept, seed=args.seed, leave_out=args.leave_class_out,
